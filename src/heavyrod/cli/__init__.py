@@ -1,0 +1,10 @@
+"""Command-line interface: ``heavyrod <command>``.  Each command is one library call."""
+from __future__ import annotations
+
+from .app import app
+
+__all__ = ["app", "main"]
+
+
+def main() -> None:
+    app()

@@ -1,0 +1,50 @@
+"""Exceptions and warnings of heavyrod.
+
+One base class, :class:`HeavyrodError`.  Bad input is an :class:`InputError` raised at once, naming
+the parameter, the value received and what is expected.  Non-convergence is *not* an exception in the
+solvers (it is a :class:`~heavyrod.solution.Status` on the result); :class:`ConvergenceError` exists
+for callers that ask for ``throw=True``.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+__all__ = [
+    "HeavyrodError",
+    "InputError",
+    "ConvergenceError",
+    "ValidityWarning",
+]
+
+
+class HeavyrodError(Exception):
+    """Base class of every error raised by heavyrod."""
+
+
+class InputError(HeavyrodError, ValueError):
+    """A user-supplied value is invalid.
+
+    Parameters
+    ----------
+    parameter : name of the parameter, config key or CLI flag (e.g. ``"epsilon"``, ``"pipe.wall_thickness"``).
+    value : the value that was received, unchanged.
+    expected : what would have been valid (e.g. ``"a finite number > 0"``).
+    """
+
+    def __init__(self, parameter: str, value: Any, expected: str):
+        self.parameter = parameter
+        self.value = value
+        self.expected = expected
+        super().__init__(f"{parameter} = {value!r} is invalid: expected {expected}")
+
+
+class ConvergenceError(HeavyrodError, RuntimeError):
+    """Raised only on request (``throw=True``) when a solver did not converge."""
+
+    def __init__(self, message: str, solution: Any = None):
+        self.solution = solution
+        super().__init__(message)
+
+
+class ValidityWarning(UserWarning):
+    """An approximation is used outside the range where it is known to be accurate."""

@@ -1,0 +1,232 @@
+"""The frozen, dimensionless problem definition (Eqs. 4-9 and 45-46).
+
+Everything in heavyrod flows from a :class:`RodProblem`: the rod of dimensionless length 1 is clamped
+at ``R(0) = A0`` with tangent ``B0`` (the sea floor) and at ``R(1) = A1`` with tangent ``B1`` (the
+vessel), Eq. (4).  The shape obeys Eq. (13), which depends only on ``epsilon`` (Eq. 7), and on
+``kappa`` and ``Tw`` through the twisting moment ``Q = epsilon^2 2 pi kappa Tw`` (Eq. 9).  ``sigma``
+and ``depth`` enter the true tension only (Eq. 12).
+
+The twist condition is either a :class:`SpecifiedRotation` (the Euler angle ``phi1`` at the top clamp
+is imposed through Eq. 5 / B9, ``Tw`` is unknown) or a :class:`SpecifiedTorque` (``Tw``, hence ``Q``,
+is given, Eq. 9).
+
+Problems are immutable; make variations with :func:`dataclasses.replace`.
+"""
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field
+from typing import Union
+
+import numpy as np
+
+from .errors import InputError
+from .geometry import angles_from_tangent, tangent_from_angles
+
+__all__ = ["RodProblem", "SpecifiedRotation", "SpecifiedTorque", "TwistCondition", "Branch",
+           "kappa_from_poisson"]
+
+_UNIT_TOL = 1e-9      # |B| = 1 to this tolerance, or the tangent is rejected
+_REACH_MAX = 1.0      # an inextensible rod of length 1 cannot reach |A1 - A0| >= 1
+_SINGULAR_TOL = 1e-9  # |t.j| < 1 - this for the Euler-angle twist formula (Appendix B)
+
+
+class Branch(str, enum.Enum):
+    """Which of the two catenary branches (Section 3.1, after Eq. 44)."""
+
+    TENSILE = "tensile"          # concave up, c_x < 0: the physically realised one (default)
+    COMPRESSIVE = "compressive"  # concave down, c_x > 0
+
+
+@dataclass(frozen=True)
+class SpecifiedRotation:
+    """Rigid loading: the Euler angle phi1 = phi(1) [rad] is imposed (Eq. 5 / B9); Tw is unknown."""
+
+    phi1: float = 0.0
+
+    def __post_init__(self):
+        _finite("phi1", self.phi1)
+
+
+@dataclass(frozen=True)
+class SpecifiedTorque:
+    """Dead loading: the total twist Tw is given, hence Q = epsilon^2 2 pi kappa Tw (Eq. 9)."""
+
+    total_twist: float = 0.0
+
+    def __post_init__(self):
+        _finite("total_twist", self.total_twist)
+
+    @classmethod
+    def from_moment(cls, Q: float, epsilon: float, kappa: float) -> "SpecifiedTorque":
+        """The condition for a given dimensionless twisting moment Q (Eq. 9 solved for Tw)."""
+        _finite("twisting_moment", Q)
+        return cls(total_twist=Q / (epsilon**2 * 2.0 * math.pi * kappa))
+
+
+TwistCondition = Union[SpecifiedRotation, SpecifiedTorque]
+
+
+def kappa_from_poisson(nu: float) -> float:
+    """kappa = K/B = 1/(1 + nu) for a circular cross-section, Eq. (2)."""
+    _finite("poisson_ratio", nu)
+    if not -1.0 < nu <= 0.5:
+        raise InputError("poisson_ratio", nu, "a number in (-1, 0.5]")
+    return 1.0 / (1.0 + nu)
+
+
+def _finite(name, value):
+    try:
+        ok = math.isfinite(float(value))
+    except (TypeError, ValueError):
+        raise InputError(name, value, "a finite real number") from None
+    if not ok or isinstance(value, bool):
+        raise InputError(name, value, "a finite real number")
+
+
+def _vector(name, value) -> tuple[float, float, float]:
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(name, value, "three finite real numbers") from None
+    if arr.shape != (3,) or not np.all(np.isfinite(arr)):
+        raise InputError(name, value, "three finite real numbers")
+    return tuple(float(x) for x in arr)
+
+
+def _unit(name, value) -> tuple[float, float, float]:
+    v = _vector(name, value)
+    norm = math.sqrt(sum(x * x for x in v))
+    if abs(norm - 1.0) > _UNIT_TOL:
+        raise InputError(name, value, f"a unit vector (|{name}| = {norm:.12g}, tolerance {_UNIT_TOL:g})")
+    return v
+
+
+@dataclass(frozen=True)
+class RodProblem:
+    """A clamped, heavy, twisted rod in dimensionless form (Eqs. 4, 6-9).
+
+    Parameters
+    ----------
+    epsilon : bending-rigidity parameter, epsilon^2 = B / (m (1 - sigma) g L^3) (Eq. 7); > 0.
+    end : A1 = (a1, a2, a3), the top clamp (Eq. 46), with |A1 - A0| < 1.
+    end_tangent : B1, unit tangent at the top clamp (Eq. 45; see :meth:`from_angles`).
+    twist : :class:`SpecifiedRotation` (default, phi1 = 0) or :class:`SpecifiedTorque`.
+    kappa : K/B (Eq. 2), > 0.  Default 0.75, the value of the paper's Section 4.
+    sigma : m_f/m in [0, 1) (Eq. 6); enters the true tension only (Eq. 12).
+    depth : dimensionless water depth D = D/L (Eq. 6) measured from the A0 level; ``None`` means the top
+        clamp is at the surface, D = a2.  Enters the true tension only.
+    start, start_tangent : A0 and B0 (Eq. 4); the paper takes A0 = 0, B0 = i.
+    branch : :class:`Branch`, tensile (c_x < 0, default) or compressive.
+    """
+
+    epsilon: float
+    end: tuple[float, float, float]
+    end_tangent: tuple[float, float, float]
+    twist: TwistCondition = field(default_factory=SpecifiedRotation)
+    kappa: float = 0.75
+    sigma: float = 0.0
+    depth: float | None = None
+    start: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    start_tangent: tuple[float, float, float] = (1.0, 0.0, 0.0)
+    branch: Branch = Branch.TENSILE
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        _finite("epsilon", self.epsilon)
+        if not self.epsilon > 0:
+            raise InputError("epsilon", self.epsilon, "a finite number > 0")
+        _finite("kappa", self.kappa)
+        if not self.kappa > 0:
+            raise InputError("kappa", self.kappa, "a finite number > 0")
+        _finite("sigma", self.sigma)
+        if not 0.0 <= self.sigma < 1.0:
+            raise InputError("sigma", self.sigma, "a number in [0, 1) (sigma >= 1 floats)")
+        if self.depth is not None:
+            _finite("depth", self.depth)
+            set_(self, "depth", float(self.depth))
+        set_(self, "epsilon", float(self.epsilon))
+        set_(self, "kappa", float(self.kappa))
+        set_(self, "sigma", float(self.sigma))
+        set_(self, "start", _vector("start", self.start))
+        set_(self, "end", _vector("end", self.end))
+        set_(self, "start_tangent", _unit("start_tangent", self.start_tangent))
+        set_(self, "end_tangent", _unit("end_tangent", self.end_tangent))
+        if not isinstance(self.twist, (SpecifiedRotation, SpecifiedTorque)):
+            raise InputError("twist", self.twist, "SpecifiedRotation(phi1) or SpecifiedTorque(total_twist)")
+        try:
+            set_(self, "branch", Branch(self.branch))
+        except ValueError:
+            raise InputError("branch", self.branch, "'tensile' or 'compressive'") from None
+        chord = float(np.linalg.norm(np.subtract(self.end, self.start)))
+        if not chord < _REACH_MAX:
+            raise InputError("end", self.end,
+                             f"a point at distance < 1 from the start {self.start} (the rod has length 1; "
+                             f"the distance is {chord:.6g})")
+        if isinstance(self.twist, SpecifiedRotation):
+            for name, tangent in (("start_tangent", self.start_tangent), ("end_tangent", self.end_tangent)):
+                if abs(tangent[1]) >= 1.0 - _SINGULAR_TOL:
+                    raise InputError(name, tangent, "a tangent with |theta| < 90 deg: the rotation condition "
+                                     "(Eq. 5) is singular at theta = +-90 deg (Appendix B)")
+
+    # -- alternative constructors -----------------------------------------------------------------
+    @classmethod
+    def from_angles(cls, epsilon: float, end, theta1: float, psi1: float,
+                    twist: TwistCondition | None = None, **kwargs) -> "RodProblem":
+        """Problem with B1 from the Euler angles theta1, psi1 [rad] of the top clamp (Eq. 45).
+
+        ``twist`` defaults to ``SpecifiedRotation(0.0)`` (phi1 = 0, the paper's Section 4).
+        """
+        _finite("theta1", theta1)
+        _finite("psi1", psi1)
+        if not -math.pi / 2 < theta1 < math.pi / 2:
+            raise InputError("theta1", theta1, "an angle in (-pi/2, pi/2) rad, i.e. (-90, 90) deg")
+        tangent = tuple(float(x) for x in tangent_from_angles(theta1, psi1))
+        return cls(epsilon=epsilon, end=end, end_tangent=tangent,
+                   twist=SpecifiedRotation() if twist is None else twist, **kwargs)
+
+    # -- derived quantities -----------------------------------------------------------------------
+    @property
+    def A0(self) -> np.ndarray:
+        return np.array(self.start)
+
+    @property
+    def A1(self) -> np.ndarray:
+        return np.array(self.end)
+
+    @property
+    def B0(self) -> np.ndarray:
+        return np.array(self.start_tangent)
+
+    @property
+    def B1(self) -> np.ndarray:
+        return np.array(self.end_tangent)
+
+    @property
+    def theta1(self) -> float:
+        """Stern angle theta(1) [rad] (Eq. B7)."""
+        return float(angles_from_tangent(self.B1)[0])
+
+    @property
+    def psi1(self) -> float:
+        """Yaw angle psi(1) [rad] (Eq. B7)."""
+        return float(angles_from_tangent(self.B1)[1])
+
+    @property
+    def water_depth(self) -> float:
+        """D of Eq. (6): ``depth``, or a2 when ``depth`` is None (top clamp at the surface)."""
+        return self.end[1] - self.start[1] if self.depth is None else self.depth
+
+    @property
+    def rotation_specified(self) -> bool:
+        return isinstance(self.twist, SpecifiedRotation)
+
+    @property
+    def given_total_twist(self) -> float | None:
+        """Tw when the torque is specified (Eq. 9), else None (Tw is an unknown)."""
+        return self.twist.total_twist if isinstance(self.twist, SpecifiedTorque) else None
+
+    def twisting_moment(self, total_twist: float) -> float:
+        """Q = epsilon^2 2 pi kappa Tw, Eq. (9)."""
+        return self.epsilon**2 * 2.0 * math.pi * self.kappa * total_twist

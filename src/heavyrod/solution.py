@@ -1,0 +1,228 @@
+"""The interface every solution shares, its status, and independent a-posteriori checks.
+
+Both solvers (the matched asymptotic solution and the full numerical BVP) return a subclass of
+:class:`RodSolution`.  A subclass supplies the derivatives ``R^(nu)(s)`` for nu = 0..3 and the
+constants; everything else (forces, Euler angles, residual checks) is computed here from those, so it
+is the same for every method.
+
+Non-convergence is data, not an exception: ``status``, ``message`` and ``success``.
+"""
+from __future__ import annotations
+
+import abc
+import enum
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import forces
+from .geometry import angles_from_tangent, twist_rate_geometric
+from .problem import RodProblem
+
+__all__ = ["Status", "Checks", "Diagnostics", "RodSolution", "check_solution", "sample_grid",
+           "layer_quadrature"]
+
+
+class Status(enum.Enum):
+    """Outcome of a solve.  Each value is the user-facing message, saying what to try next."""
+
+    SUCCESS = "The solution converged to the requested tolerance."
+    MAX_NODES = ("The mesh node budget was exhausted before the error estimate met the tolerance; "
+                 "raise max_nodes or loosen tol.")
+    MAX_ITERATIONS = ("Newton's method did not converge; try continuation in epsilon, a better initial "
+                      "guess, or a larger max_iterations.")
+    SINGULAR = ("The collocation Jacobian became singular; the problem may have no solution near the "
+                "initial guess (check the end geometry and the branch).")
+    CONTINUATION_FAILED = ("Continuation in epsilon stalled at its minimum step before reaching the "
+                           "requested epsilon; try a different branch or end geometry.")
+    NOT_FINITE = "The iteration produced non-finite values; the initial guess is probably too far off."
+    CHECK_FAILED = ("The solver reported convergence but the independent a-posteriori check failed "
+                    "(see diagnostics); tighten tol or raise max_nodes.")
+    NO_SOLUTION = ("The asymptotic solution does not exist for this end geometry (no root of the "
+                   "matching equations, or a boundary-layer constant out of range); use the numerical "
+                   "solver.")
+    ASYMPTOTIC = ("Truncated matched asymptotic expansion: an approximation with error O(epsilon^2) in "
+                  "position; see diagnostics.error_estimate.")
+
+    @property
+    def success(self) -> bool:
+        return self in (Status.SUCCESS, Status.ASYMPTOTIC)
+
+
+@dataclass(frozen=True)
+class Checks:
+    """A-posteriori checks computed from the solution's derivatives only, independently of the solver.
+
+    Attributes
+    ----------
+    max_residual : max over the check grid of |Eq. (13) residual| (a force, in units of w L).
+    bc_residual : max of |R(0) - A0|, |R'(0) - B0|, |R(1) - A1|, |R'(1) - B1| (Eq. 4).
+    unit_tangent_error : max | |R'| - 1 | (Eq. 7_3).
+    twist_residual : |phi1 - phi(1)| with phi(1) from Eq. (5) (rotation condition), else None.
+    n_points : number of check points (uniform plus graded into both clamp layers).
+    """
+
+    max_residual: float
+    bc_residual: float
+    unit_tangent_error: float
+    twist_residual: float | None
+    n_points: int
+
+    @property
+    def max(self) -> float:
+        vals = [self.max_residual, self.bc_residual, self.unit_tangent_error]
+        if self.twist_residual is not None:
+            vals.append(self.twist_residual)
+        return max(vals)
+
+
+@dataclass(frozen=True)
+class Diagnostics:
+    """How a solution was obtained and how good it is.
+
+    Attributes
+    ----------
+    checks : the independent :class:`Checks`.
+    error_estimate : the method's own estimate of max |R - R_exact| (numerical: from mesh refinement;
+        asymptotic: the size of the first neglected term), or None if unknown.
+    iterations : Newton iterations in total (numerical), None for closed forms.
+    n_nodes : mesh nodes of the final mesh (numerical), None for closed forms.
+    solve_seconds : wall time of the solve, construction of the initial guess included.
+    notes : human-readable remarks (continuation path, warnings raised, corrections applied).
+    """
+
+    checks: Checks
+    error_estimate: float | None = None
+    iterations: int | None = None
+    n_nodes: int | None = None
+    solve_seconds: float = 0.0
+    notes: tuple[str, ...] = ()
+
+
+class RodSolution(abc.ABC):
+    """Shared interface of all solutions of a :class:`~heavyrod.problem.RodProblem`.
+
+    Subclasses set ``problem``, ``method``, ``C`` (shape (3,)), ``total_twist``, ``status``,
+    ``diagnostics`` and implement :meth:`derivative`.
+    """
+
+    problem: RodProblem
+    method: str
+    C: np.ndarray
+    total_twist: float
+    status: Status
+    diagnostics: Diagnostics
+
+    # -- what a subclass provides -----------------------------------------------------------------
+    @abc.abstractmethod
+    def derivative(self, s, nu: int = 0) -> np.ndarray:
+        """d^nu R / ds^nu at arclengths ``s`` (array-like, shape (m,) or scalar) -> shape (3, m) or (3,).
+
+        nu = 0 position, 1 tangent R', 2 R'' (curvature vector t'), 3 R'''.
+        """
+
+    # -- shared interface -------------------------------------------------------------------------
+    def __call__(self, s, nu: int = 0) -> np.ndarray:
+        return self.derivative(s, nu)
+
+    @property
+    def success(self) -> bool:
+        return self.status.success
+
+    @property
+    def converged(self) -> bool:
+        return self.status is Status.SUCCESS
+
+    @property
+    def message(self) -> str:
+        return self.status.value
+
+    @property
+    def twisting_moment(self) -> float:
+        """Q = epsilon^2 2 pi kappa Tw (Eq. 9); constant along the rod."""
+        return self.problem.twisting_moment(self.total_twist)
+
+    def position(self, s) -> np.ndarray:
+        return self.derivative(s, 0)
+
+    def tangent(self, s) -> np.ndarray:
+        return self.derivative(s, 1)
+
+    def tension(self, s) -> np.ndarray:
+        """True (wall) tension T(s), Eq. (12) with its sigma terms."""
+        return forces.tension(self, s)
+
+    def effective_tension(self, s) -> np.ndarray:
+        """Effective tension s (R'.j) - C.R' (Eq. 12 without the hydrostatic term)."""
+        return forces.effective_tension(self, s)
+
+    def bending_moment(self, s) -> np.ndarray:
+        """M = epsilon^2 R' x R'' (Eq. 7_5), shape (3, m)."""
+        return forces.bending_moment(self, s)
+
+    def shear_force(self, s) -> np.ndarray:
+        """V of Eq. (11), shape (3, m)."""
+        return forces.shear_force(self, s)
+
+    def euler_angles(self, s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(theta, psi, phi) along s: theta, psi from Eq. (B7), phi from integrating Eq. (B8), phi(0) = 0."""
+        s = np.atleast_1d(np.asarray(s, float))
+        theta, psi = angles_from_tangent(self.derivative(s, 1))
+        phi = 2 * np.pi * self.total_twist * s + layer_quadrature(
+            lambda x: twist_rate_geometric(self.derivative(x, 1), self.derivative(x, 2)),
+            self.problem.epsilon, upper=s)
+        return theta, psi, phi
+
+    def residual(self, s) -> np.ndarray:
+        """Residual of Eq. (13) at s, shape (3, m)."""
+        return forces.equilibrium_residual(self, s)
+
+    def __repr__(self) -> str:
+        return (f"{type(self).__name__}(method={self.method!r}, status={self.status.name}, "
+                f"C={np.array2string(np.asarray(self.C), precision=8)}, total_twist={self.total_twist:.10g})")
+
+
+# -- grids and quadrature that resolve the clamp layers ----------------------------------------------
+def sample_grid(epsilon: float, n: int = 2001, n_layer: int = 400, layer_width: float = 60.0) -> np.ndarray:
+    """Check points on [0, 1]: ``n`` uniform points plus ``n_layer`` points graded geometrically into
+    each clamp layer, from 1e-4 epsilon out to ``layer_width`` epsilon.  Shape (m,), sorted, unique."""
+    depth = np.geomspace(1e-4 * epsilon, min(layer_width * epsilon, 0.5), n_layer)
+    s = np.concatenate([np.linspace(0.0, 1.0, n), depth, 1.0 - depth])
+    return np.unique(np.clip(s, 0.0, 1.0))
+
+
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
+
+
+def layer_quadrature(f, epsilon: float, upper=1.0) -> np.ndarray:
+    """Integral of ``f`` from 0 to each value of ``upper``, with composite 8-point Gauss-Legendre panels
+    graded into both clamp layers.  ``f`` maps an array of s (shape (m,)) to values of shape (m,).
+    Returns shape of ``upper``."""
+    upper = np.asarray(upper, float)
+    edges = sample_grid(epsilon, n=257, n_layer=80, layer_width=80.0)
+    edges = np.unique(np.concatenate([edges, upper.ravel()]))
+    a, b = edges[:-1], edges[1:]
+    x = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * _GL_X[None, :]
+    vals = f(x.ravel()).reshape(x.shape)
+    panel = (0.5 * (b - a) * (vals @ _GL_W))
+    cumulative = np.concatenate([[0.0], np.cumsum(panel)])
+    return cumulative[np.searchsorted(edges, upper)]
+
+
+def check_solution(solution: RodSolution, n: int = 2001) -> Checks:
+    """Compute :class:`Checks` for any solution from its derivatives alone."""
+    p = solution.problem
+    s = sample_grid(p.epsilon, n)
+    res = forces.equilibrium_residual(solution, s)
+    t = solution.derivative(s, 1)
+    ends = np.array([0.0, 1.0])
+    R_end, t_end = solution.derivative(ends, 0), solution.derivative(ends, 1)
+    bc = max(np.linalg.norm(R_end[:, 0] - p.A0), np.linalg.norm(t_end[:, 0] - p.B0),
+             np.linalg.norm(R_end[:, 1] - p.A1), np.linalg.norm(t_end[:, 1] - p.B1))
+    twist_res = None
+    if p.rotation_specified:
+        phi_end = solution.euler_angles(np.array([1.0]))[2][0]
+        twist_res = float(abs(phi_end - p.twist.phi1))
+    return Checks(max_residual=float(np.max(np.linalg.norm(res, axis=0))), bc_residual=float(bc),
+                  unit_tangent_error=float(np.max(np.abs(np.linalg.norm(t, axis=0) - 1.0))),
+                  twist_residual=twist_res, n_points=int(s.size))
