@@ -1,0 +1,57 @@
+"""Writing results safely: atomic text/JSON/CSV writes (temporary file + rename), ``-`` for stdout."""
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["write_text_atomic", "write_json", "to_jsonable"]
+
+
+def to_jsonable(obj: Any) -> Any:
+    """numpy arrays/scalars -> lists/floats, recursively; non-finite floats -> None (JSON has no NaN)."""
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, (np.bool_, bool)):
+        return bool(obj)
+    if isinstance(obj, (np.integer, int)):
+        return int(obj)
+    if isinstance(obj, (np.floating, float)):
+        return float(obj) if math.isfinite(obj) else None
+    if hasattr(obj, "value") and hasattr(obj, "name"):  # enums
+        return obj.value
+    return obj
+
+
+def write_text_atomic(path: str | os.PathLike, text: str) -> None:
+    """Write ``text`` to ``path`` via a temporary file in the same folder and an atomic rename;
+    ``path == "-"`` writes to stdout.  No half-written file is ever left behind."""
+    if str(path) == "-":
+        sys.stdout.write(text)
+        sys.stdout.flush()
+        return
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_json(path: str | os.PathLike, document: dict) -> None:
+    """JSON (finite numbers only; NaN/inf become null) written atomically, or to stdout for ``-``."""
+    write_text_atomic(path, json.dumps(to_jsonable(document), indent=2, allow_nan=False) + "\n")
