@@ -9,6 +9,12 @@ import functools
 import sys
 
 import typer
+from typer.core import TyperCommand
+
+try:  # typer >= 0.2x vendors click as typer._click
+    from typer._click.exceptions import UsageError
+except ImportError:  # pragma: no cover - older typer on the real click
+    from click.exceptions import UsageError
 
 from ..errors import InputError
 
@@ -16,6 +22,19 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_
                   help="heavyrod: heavy, bent and twisted elastic rods (pipelines, cables) between two clamps.")
 
 EXIT_OK, EXIT_INPUT, EXIT_NOT_CONVERGED = 0, 2, 3
+
+
+class OneLineUsageErrors(TyperCommand):
+    """Command class (``@app.command(cls=OneLineUsageErrors)``): a flag that click cannot parse (a
+    non-number for a float, a missing value, an unknown option) is one line on stderr and exit 2, like
+    an InputError, instead of click's multi-line usage panel."""
+
+    def parse_args(self, ctx, args):
+        try:
+            return super().parse_args(ctx, args)
+        except UsageError as exc:
+            print(f"heavyrod: error: {' '.join(exc.format_message().split())}", file=sys.stderr)
+            raise typer.Exit(EXIT_INPUT) from None
 
 
 def input_errors_exit_2(fn):
