@@ -1,0 +1,23 @@
+"""Pipeline and cable laying: the dimensional engineering front end (``heavyrod lay``, issue 4).
+
+A :class:`LayCase` (pipe or cable, environment, vessel, sea-floor model, allowables; SI or strings with
+units) -> :func:`analyse` -> a :class:`LayResult` with ``.summary()`` (SI scalars) and ``.profile()``
+(arrays along the line).  The physics stays in the dimensionless core (Eqs. 6-13); this package only
+sets up the near-catenary problem of Eqs. (47)-(49) and scales the solution by Eq. (6).
+"""
+from __future__ import annotations
+
+from .analysis import analyse
+from .case import (DEFAULT_SEABED_MODEL, LAY_METHODS, SEABED_MODELS, Allowables, AnalysisOptions, Environment,
+                   LayCase, Seabed, Vessel)
+from .catenary import NearCatenary
+from .result import PROFILE_COLUMNS, LayResult
+from .sections import CableSection, PipeSection
+from .setup import LaySetup, lay_setup
+from .units import UNITS, si_value
+
+__all__ = [
+    "Allowables", "AnalysisOptions", "CableSection", "DEFAULT_SEABED_MODEL", "Environment", "LAY_METHODS",
+    "LayCase", "LayResult", "LaySetup", "NearCatenary", "PROFILE_COLUMNS", "PipeSection", "SEABED_MODELS",
+    "Seabed", "UNITS", "Vessel", "analyse", "lay_setup", "si_value",
+]

@@ -1,0 +1,67 @@
+"""One call: :func:`analyse` a :class:`~heavyrod.lay.case.LayCase` -> :class:`~heavyrod.lay.result.LayResult`.
+
+The physics is the dimensionless core: the case becomes a :class:`~heavyrod.problem.RodProblem`
+(:func:`~heavyrod.lay.setup.lay_setup`), :func:`heavyrod.solve` solves it, and the result is scaled
+back by Eq. (6).  Method choice (``method``):
+
+* ``"numeric"``: the full nonlinear BVP (the reference);
+* ``"asymptotic"``: the matched asymptotic composite (error O(epsilon^2));
+* ``"auto"`` (default): numeric; if that does not converge, the asymptotic composite, with a note
+  saying so.  For the tiny epsilon of a telecom cable (1e-5 .. 1e-6) the composite's error
+  O(epsilon^2) is far below any engineering tolerance.
+"""
+from __future__ import annotations
+
+import importlib.util
+
+from .. import api
+from ..errors import InputError
+from .case import LAY_METHODS, LayCase
+from .result import LayResult
+from .setup import lay_setup
+
+__all__ = ["analyse"]
+
+
+def analyse(case: LayCase, method: str | None = None, **solver_options) -> LayResult:
+    """Solve a lay case.
+
+    Parameters
+    ----------
+    case : the :class:`LayCase`.
+    method : "auto", "numeric" or "asymptotic"; default ``case.analysis.method``.
+    solver_options : passed to the solver (e.g. ``tol``, ``max_nodes`` for the numeric one).
+
+    The sea-floor model ``case.seabed.model == "touchdown"`` goes to
+    :func:`heavyrod.lay.touchdown.analyse_touchdown` (issue 8) with the same arguments.
+    """
+    if not isinstance(case, LayCase):
+        raise InputError("case", case, "a heavyrod.lay.LayCase")
+    method = case.analysis.method if method is None else method
+    if method not in LAY_METHODS:
+        raise InputError("method", method, f"one of {', '.join(LAY_METHODS)}")
+    if case.seabed.model == "touchdown":
+        if importlib.util.find_spec("heavyrod.lay.touchdown") is None:
+            raise InputError("seabed.model", "touchdown",
+                             "'clamped': the touchdown model (heavyrod.lay.touchdown) is not installed yet")
+        from .touchdown import analyse_touchdown
+        return analyse_touchdown(case, method=method, **solver_options)
+    setup = lay_setup(case)
+    if method != "auto":
+        solution = api.solve(setup.problem, method=method, **solver_options)
+        return LayResult(case=case, setup=setup, solution=solution, method=method,
+                         method_note=f"{method} solver requested", model="clamped")
+    solution = api.solve(setup.problem, method="numeric", **solver_options)
+    if solution.success:
+        return LayResult(case=case, setup=setup, solution=solution, method="numeric",
+                         method_note="auto: the numeric solver converged (the reference method)", model="clamped")
+    fallback = api.solve(setup.problem, method="asymptotic")
+    note = (f"auto: the numeric solver did not converge at epsilon = {setup.problem.epsilon:.3g} "
+            f"({solution.status.name}: {solution.message}); the matched asymptotic composite "
+            f"(error O(epsilon^2) = O({setup.problem.epsilon**2:.1e})) served instead")
+    if not fallback.success:
+        return LayResult(case=case, setup=setup, solution=solution, method="numeric",
+                         method_note=note.split(";")[0] + "; the asymptotic solution failed too "
+                         f"({fallback.status.name})", model="clamped")
+    return LayResult(case=case, setup=setup, solution=fallback, method="asymptotic", method_note=note,
+                     model="clamped")

@@ -1,0 +1,388 @@
+"""A lay case: the line's cross-section, the environment, the vessel, the sea-floor model, allowables.
+
+Every input is SI inside (radians for angles).  :meth:`LayCase.from_mapping` / :meth:`LayCase.from_toml`
+read the config schema of ``heavyrod lay case.toml``::
+
+    [pipe]          outer_diameter, wall_thickness, steel_density, youngs_modulus, poisson_ratio,
+                    contents_density, coating_thickness, coating_density
+    [cable]         outer_diameter, mass_per_length, bending_stiffness, torsional_stiffness
+    [environment]   water_depth, water_density, gravity
+    [vessel]        stern_angle, yaw, lateral_offset, clamp_rotation | clamp_torque,
+                    suspended_length, top_clamp_position = [x, y, z],
+                    top_tension | horizontal_tension | layback   (touchdown model only)
+    [seabed]        model = "touchdown" | "clamped"
+    [allowables]    tension, bending_strain, min_bend_radius
+    [analysis]      method = "auto" | "numeric" | "asymptotic", points
+
+each value a plain SI number or a string with units (``"323.9 mm"``, ``"80 deg"``).  Any error is an
+:class:`~heavyrod.errors.InputError` naming the key (``"pipe.wall_thickness"``), the value as written
+and what is expected.
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any, Mapping
+
+from ..errors import InputError
+from .sections import CableSection, PipeSection, Section
+from .units import si_value
+
+__all__ = ["LayCase", "Environment", "Vessel", "Seabed", "Allowables", "AnalysisOptions",
+           "SEABED_MODELS", "DEFAULT_SEABED_MODEL", "LAY_METHODS"]
+
+SEABED_MODELS = ("touchdown", "clamped")
+DEFAULT_SEABED_MODEL = "clamped"  # becomes "touchdown" once heavyrod.lay.touchdown is in place (issue 8)
+LAY_METHODS = ("auto", "numeric", "asymptotic")
+STANDARD_GRAVITY = 9.80665  # m/s^2
+SEAWATER_DENSITY = 1025.0   # kg/m^3
+_TOUCHDOWN_INPUTS = ("top_tension", "horizontal_tension", "layback")
+
+
+@dataclass(frozen=True)
+class Environment:
+    """water_depth D [m] > 0, water_density rho_w [kg/m^3] >= 0, gravity g [m/s^2] > 0."""
+
+    water_depth: float
+    water_density: float = SEAWATER_DENSITY
+    gravity: float = STANDARD_GRAVITY
+
+    def __post_init__(self):
+        _check("environment.water_depth", self.water_depth, "a depth > 0 m", lambda v: v > 0)
+        _check("environment.water_density", self.water_density, "a density >= 0 kg/m^3", lambda v: v >= 0)
+        _check("environment.gravity", self.gravity, "an acceleration > 0 m/s^2", lambda v: v > 0)
+
+
+@dataclass(frozen=True)
+class Vessel:
+    """The top clamp on the lay vessel [SI, radians].
+
+    stern_angle : theta1, departure angle above the horizontal, in (0, pi/2).
+    yaw : psi1, heading of the clamp tangent from the route direction i towards k (Eq. 45).
+    lateral_offset : out-of-plane offset of the top clamp, a3 L [m].
+    clamp_rotation : phi1, rotation in the clamp (Eq. 5, specified rotation; default 0), or
+    clamp_torque : the twisting moment Q [N m] (Eq. 9, specified torque) -- at most one of the two.
+    suspended_length : overrides L = D/a2 of the near-catenary set-up [m]; the top clamp then sits
+        where the catenary of that length through the water depth ends (Eq. 48_3), unless
+    top_clamp_position : (x, y, z) [m] of the top clamp from the sea-floor end (y up); needs
+        ``suspended_length``; excludes ``lateral_offset``.
+    top_tension, horizontal_tension, layback : the extra vessel input of the touchdown model
+        (issue 8) [N, N, m]; at most one, touchdown model only.
+    """
+
+    stern_angle: float
+    yaw: float = 0.0
+    lateral_offset: float = 0.0
+    clamp_rotation: float | None = None
+    clamp_torque: float | None = None
+    suspended_length: float | None = None
+    top_clamp_position: tuple[float, float, float] | None = None
+    top_tension: float | None = None
+    horizontal_tension: float | None = None
+    layback: float | None = None
+
+    def __post_init__(self):
+        _check("vessel.stern_angle", self.stern_angle, "an angle in (0, 90) deg, e.g. '80 deg'",
+               lambda v: 0.0 < v < math.pi / 2)
+        _check("vessel.yaw", self.yaw, "a finite angle", lambda v: True)
+        _check("vessel.lateral_offset", self.lateral_offset, "a finite length", lambda v: True)
+        if self.clamp_rotation is not None and self.clamp_torque is not None:
+            raise InputError("vessel.clamp_torque", self.clamp_torque,
+                             "either vessel.clamp_rotation or vessel.clamp_torque, not both")
+        for name in ("clamp_rotation", "clamp_torque"):
+            if getattr(self, name) is not None:
+                _check(f"vessel.{name}", getattr(self, name), "a finite number", lambda v: True)
+        if self.suspended_length is not None:
+            _check("vessel.suspended_length", self.suspended_length, "a length > 0 m", lambda v: v > 0)
+        if self.top_clamp_position is not None:
+            pos = self.top_clamp_position
+            if not (isinstance(pos, (tuple, list)) and len(pos) == 3):
+                raise InputError("vessel.top_clamp_position", pos, "three lengths [x, y, z]")
+            for k, v in enumerate(pos):
+                _check(f"vessel.top_clamp_position[{k}]", v, "a finite length", lambda v: True)
+            object.__setattr__(self, "top_clamp_position", tuple(float(v) for v in pos))
+            if self.suspended_length is None:
+                raise InputError("vessel.top_clamp_position", pos,
+                                 "also vessel.suspended_length (the clamped model needs the length)")
+            if self.lateral_offset != 0.0:
+                raise InputError("vessel.lateral_offset", self.lateral_offset,
+                                 "no lateral_offset with top_clamp_position (give z there)")
+        given = [name for name in _TOUCHDOWN_INPUTS if getattr(self, name) is not None]
+        if len(given) > 1:
+            raise InputError(f"vessel.{given[1]}", getattr(self, given[1]),
+                             f"at most one of {', '.join('vessel.' + n for n in _TOUCHDOWN_INPUTS)}")
+        for name in given:
+            _check(f"vessel.{name}", getattr(self, name), "a value > 0", lambda v: v > 0)
+
+    @property
+    def touchdown_input(self) -> tuple[str, float] | None:
+        """(name, value) of the one touchdown vessel input given, or None."""
+        for name in _TOUCHDOWN_INPUTS:
+            if getattr(self, name) is not None:
+                return name, getattr(self, name)
+        return None
+
+
+@dataclass(frozen=True)
+class Seabed:
+    """model : "touchdown" (free lift-off, issue 8) or "clamped" (the paper's model)."""
+
+    model: str = DEFAULT_SEABED_MODEL
+
+    def __post_init__(self):
+        if self.model not in SEABED_MODELS:
+            raise InputError("seabed.model", self.model, f"one of {', '.join(map(repr, SEABED_MODELS))}")
+
+
+@dataclass(frozen=True)
+class Allowables:
+    """Optional limits, giving utilisation ratios (no design-code check): tension [N] (the largest
+    effective or wall tension), bending_strain [-], min_bend_radius [m]."""
+
+    tension: float | None = None
+    bending_strain: float | None = None
+    min_bend_radius: float | None = None
+
+    def __post_init__(self):
+        for f in fields(self):
+            if getattr(self, f.name) is not None:
+                _check(f"allowables.{f.name}", getattr(self, f.name), "a value > 0", lambda v: v > 0)
+
+
+@dataclass(frozen=True)
+class AnalysisOptions:
+    """method : "auto" (numeric, falling back to asymptotic), "numeric" or "asymptotic";
+    points : number of uniformly spaced profile points (clamp layers are refined on top)."""
+
+    method: str = "auto"
+    points: int = 201
+
+    def __post_init__(self):
+        if self.method not in LAY_METHODS:
+            raise InputError("analysis.method", self.method, f"one of {', '.join(map(repr, LAY_METHODS))}")
+        if isinstance(self.points, bool) or not isinstance(self.points, int) or not 2 <= self.points <= 100_000:
+            raise InputError("analysis.points", self.points, "an integer in [2, 100000]")
+
+
+@dataclass(frozen=True)
+class LayCase:
+    """One lay configuration [SI].  Build it directly, or with :meth:`from_mapping` / :meth:`from_toml`."""
+
+    section: Section
+    environment: Environment
+    vessel: Vessel
+    seabed: Seabed = field(default_factory=Seabed)
+    allowables: Allowables = field(default_factory=Allowables)
+    analysis: AnalysisOptions = field(default_factory=AnalysisOptions)
+    title: str = ""
+
+    def __post_init__(self):
+        if not isinstance(self.section, (PipeSection, CableSection)):
+            raise InputError("section", self.section, "a PipeSection or CableSection")
+        if self.seabed.model == "clamped" and self.vessel.touchdown_input is not None:
+            name, value = self.vessel.touchdown_input
+            raise InputError(f"vessel.{name}", value, "no such input with [seabed] model = 'clamped' "
+                             "(it is the vessel input of model = 'touchdown')")
+        if not self.sigma < 1.0:
+            kind = self.section.kind
+            raise InputError(kind, f"sigma = m_f/m = {self.sigma:.6g}",
+                             f"a line that sinks, sigma < 1 (m = {self.mass_per_length:.6g} kg/m, displaced "
+                             f"m_f = {self.displaced_mass_per_length:.6g} kg/m): make the {kind} heavier "
+                             "or lower environment.water_density")
+        if self.vessel.suspended_length is not None and self.vessel.top_clamp_position is None:
+            if not self.vessel.suspended_length > self.environment.water_depth:
+                raise InputError("vessel.suspended_length", self.vessel.suspended_length,
+                                 f"a length > the water depth {self.environment.water_depth:.6g} m")
+
+    # -- section properties and the groups of Eq. (6) ---------------------------------------------
+    @property
+    def mass_per_length(self) -> float:
+        """m [kg/m]."""
+        return self.section.mass_per_length
+
+    @property
+    def displaced_mass_per_length(self) -> float:
+        """m_f = rho_w pi D^2/4 [kg/m] (Appendix A)."""
+        return self.environment.water_density * math.pi / 4 * self.section.displacing_diameter**2
+
+    @property
+    def sigma(self) -> float:
+        """sigma = m_f/m (Eq. 6)."""
+        return self.displaced_mass_per_length / self.mass_per_length
+
+    @property
+    def submerged_weight(self) -> float:
+        """w = m (1 - sigma) g [N/m], the force-per-length scale of Eq. (6)."""
+        return (self.mass_per_length - self.displaced_mass_per_length) * self.environment.gravity
+
+    @property
+    def bending_stiffness(self) -> float:
+        """B = EI [N m^2]."""
+        return self.section.bending_stiffness
+
+    @property
+    def torsional_stiffness(self) -> float:
+        """K = GJ [N m^2]."""
+        return self.section.torsional_stiffness
+
+    @property
+    def kappa(self) -> float:
+        """kappa = K/B (Eq. 2 for a pipe)."""
+        return self.torsional_stiffness / self.bending_stiffness
+
+    # -- reading configs --------------------------------------------------------------------------
+    @classmethod
+    def from_mapping(cls, mapping: Mapping[str, Any]) -> "LayCase":
+        """A case from a parsed config (the TOML schema in the module docstring)."""
+        return _case_from_mapping(mapping)
+
+    @classmethod
+    def from_toml(cls, path) -> "LayCase":
+        """A case from a TOML file; a missing, unreadable or malformed file is an InputError naming it."""
+        path = Path(path)
+        try:
+            text = path.read_bytes().decode("utf-8")
+            mapping = tomllib.loads(text)
+        except OSError as exc:
+            raise InputError("config", str(path), f"a readable TOML file ({exc.strerror or exc})") from None
+        except UnicodeDecodeError:
+            raise InputError("config", str(path), "a UTF-8 text TOML file") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise InputError("config", str(path), f"valid TOML ({exc})") from None
+        return cls.from_mapping(mapping)
+
+
+def _check(key: str, value, expected: str, ok) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or not ok(value):
+        raise InputError(key, value, expected)
+
+
+# -- the config schema ---------------------------------------------------------------------------------
+# key -> (dimension, default); a default of None means optional (absent), _REQUIRED that it must be given.
+_REQUIRED = object()
+_SCHEMA: dict[str, dict[str, tuple[str, Any]]] = {
+    "pipe": {
+        "outer_diameter": ("length", _REQUIRED), "wall_thickness": ("length", _REQUIRED),
+        "steel_density": ("density", 7850.0), "youngs_modulus": ("pressure", 207e9),
+        "poisson_ratio": ("dimensionless", 0.3), "contents_density": ("density", 0.0),
+        "coating_thickness": ("length", 0.0), "coating_density": ("density", 0.0),
+    },
+    "cable": {
+        "outer_diameter": ("length", _REQUIRED), "mass_per_length": ("mass_per_length", _REQUIRED),
+        "bending_stiffness": ("bending_stiffness", _REQUIRED),
+        "torsional_stiffness": ("bending_stiffness", _REQUIRED),
+    },
+    "environment": {
+        "water_depth": ("length", _REQUIRED), "water_density": ("density", SEAWATER_DENSITY),
+        "gravity": ("acceleration", STANDARD_GRAVITY),
+    },
+    "vessel": {
+        "stern_angle": ("angle", _REQUIRED), "yaw": ("angle", 0.0), "lateral_offset": ("length", 0.0),
+        "clamp_rotation": ("angle", None), "clamp_torque": ("moment", None),
+        "suspended_length": ("length", None), "top_clamp_position": ("length", None),
+        "top_tension": ("force", None), "horizontal_tension": ("force", None), "layback": ("length", None),
+    },
+    "allowables": {
+        "tension": ("force", None), "bending_strain": ("dimensionless", None),
+        "min_bend_radius": ("length", None),
+    },
+}
+_TABLES = ("pipe", "cable", "environment", "vessel", "seabed", "allowables", "analysis")
+
+
+def _table(mapping: Mapping, name: str, required: bool) -> dict:
+    if name not in mapping:
+        if required:
+            raise InputError(f"[{name}]", None, f"a [{name}] table in the config")
+        return {}
+    table = mapping[name]
+    if not isinstance(table, Mapping):
+        raise InputError(name, table, f"a [{name}] table of key = value pairs")
+    return dict(table)
+
+
+def _read(table_name: str, table: dict) -> dict:
+    """SI values of one table of :data:`_SCHEMA`, with unknown and missing keys rejected."""
+    schema = _SCHEMA[table_name]
+    for key in table:
+        if key not in schema:
+            raise InputError(f"{table_name}.{key}", table[key],
+                             f"one of the keys {', '.join(schema)} of [{table_name}]")
+    out = {}
+    for key, (dimension, default) in schema.items():
+        full = f"{table_name}.{key}"
+        if key not in table:
+            if default is _REQUIRED:
+                raise InputError(full, None, f"a value for {full} (required)")
+            if default is not None:
+                out[key] = default
+            continue
+        raw = table[key]
+        if key == "top_clamp_position":
+            if not isinstance(raw, list) or len(raw) != 3:
+                raise InputError(full, raw, "a list of three lengths [x, y, z], e.g. ['250 m', '1500 m', '0 m']")
+            out[key] = tuple(si_value(f"{full}[{k}]", v, dimension) for k, v in enumerate(raw))
+        else:
+            out[key] = si_value(full, raw, dimension)
+    return out
+
+
+def _build(cls, table_name: str, raw: dict, values: dict):
+    """``cls(**values)``, with any InputError re-raised showing the value as written in the config."""
+    try:
+        return cls(**values)
+    except InputError as exc:
+        key = exc.parameter.split(".", 1)[-1].split("[", 1)[0]
+        if exc.parameter.startswith(table_name + ".") and key in raw:
+            shown = raw[key]
+            if "[" in exc.parameter and isinstance(shown, list):
+                shown = shown[int(exc.parameter.split("[", 1)[1].rstrip("]"))]
+            raise InputError(exc.parameter, shown, exc.expected) from None
+        raise
+
+
+def _case_from_mapping(mapping: Mapping[str, Any]) -> LayCase:
+    if not isinstance(mapping, Mapping):
+        raise InputError("config", mapping, "a mapping of tables ([pipe] or [cable], [environment], [vessel], ...)")
+    for name in mapping:
+        if name not in _TABLES and name != "title":
+            raise InputError(str(name), mapping[name], f"one of the tables {', '.join(_TABLES)} (or 'title')")
+    title = mapping.get("title", "")
+    if not isinstance(title, str):
+        raise InputError("title", title, "a string")
+    if ("pipe" in mapping) == ("cable" in mapping):
+        raise InputError("[pipe] / [cable]", None, "exactly one of a [pipe] or a [cable] table")
+    kind = "pipe" if "pipe" in mapping else "cable"
+    raw_section = _table(mapping, kind, True)
+    section = _build(PipeSection if kind == "pipe" else CableSection, kind, raw_section, _read(kind, raw_section))
+    raw_env = _table(mapping, "environment", True)
+    environment = _build(Environment, "environment", raw_env, _read("environment", raw_env))
+    raw_vessel = _table(mapping, "vessel", True)
+    vessel = _build(Vessel, "vessel", raw_vessel, _read("vessel", raw_vessel))
+    raw_allow = _table(mapping, "allowables", False)
+    allowables = _build(Allowables, "allowables", raw_allow, _read("allowables", raw_allow))
+    seabed = Seabed(**_plain(_table(mapping, "seabed", False), "seabed", {"model": str}))
+    analysis = AnalysisOptions(**_plain(_table(mapping, "analysis", False), "analysis",
+                                        {"method": str, "points": int}))
+    case_args = dict(section=section, environment=environment, vessel=vessel, seabed=seabed,
+                     allowables=allowables, analysis=analysis, title=title)
+    try:
+        return LayCase(**case_args)
+    except InputError as exc:
+        table, _, key = exc.parameter.partition(".")
+        raw = {"vessel": raw_vessel}.get(table, {})
+        if key in raw:
+            raise InputError(exc.parameter, raw[key], exc.expected) from None
+        raise
+
+
+def _plain(table: dict, name: str, schema: dict[str, type]) -> dict:
+    """A table of plain (unit-less) values of the given types."""
+    for key, value in table.items():
+        if key not in schema:
+            raise InputError(f"{name}.{key}", value, f"one of the keys {', '.join(schema)} of [{name}]")
+        if isinstance(value, bool) or not isinstance(value, schema[key]):
+            raise InputError(f"{name}.{key}", value, f"a {schema[key].__name__}")
+    return table

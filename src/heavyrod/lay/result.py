@@ -1,0 +1,175 @@
+"""The result of a lay analysis in SI: scalar summary, profile along the line, allowables.
+
+Everything is the dimensionless solution scaled by Eq. (6): lengths by L, forces by w L, moments by
+w L^2 (w = m (1 - sigma) g).  Arclengths are measured from the sea-floor end (the clamp, or the
+touchdown point of the touchdown model) in metres.  The true (wall) tension is Eq. (12) with its sigma
+terms: T_wall = T_eff - m_f g (D - y), the effective tension less the external hydrostatic pressure
+times the displaced area, so it can be compressive near the sea floor.  (The pressure of the pipe's
+contents is not modelled; contents add mass only.)
+"""
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+import numpy as np
+
+from ..solution import RodSolution, sample_grid
+from .case import LayCase
+from .setup import LaySetup
+
+__all__ = ["LayResult", "PROFILE_COLUMNS"]
+
+# Profile columns and their units (the CSV header).
+PROFILE_COLUMNS = {
+    "s": "m", "x": "m", "y": "m", "z": "m", "wall_tension": "N", "effective_tension": "N",
+    "bending_moment": "N*m", "bending_strain": "-", "twisting_moment": "N*m",
+}
+_PROFILE_LAYER_POINTS = 60  # extra points graded into each end layer of the profile
+
+
+@dataclass(frozen=True)
+class LayResult:
+    """A solved lay case.
+
+    case : the :class:`~heavyrod.lay.case.LayCase` analysed.
+    setup : its :class:`~heavyrod.lay.setup.LaySetup` (dimensionless problem, scales).
+    solution : any :class:`~heavyrod.solution.RodSolution` of ``setup.problem`` on s in [0, 1], with
+        s = 0 the sea-floor end; ``setup.scales`` makes it dimensional.
+    method : the method that served ("numeric" or "asymptotic"); method_note says why.
+    model : the sea-floor model ("clamped" or "touchdown").
+    extra : model-specific scalar outputs [SI] added to :meth:`summary` (e.g. the touchdown point).
+    """
+
+    case: LayCase
+    setup: LaySetup
+    solution: RodSolution
+    method: str
+    method_note: str = ""
+    model: str = "clamped"
+    extra: Mapping[str, Any] = field(default_factory=dict)
+
+    # -- status -----------------------------------------------------------------------------------
+    @property
+    def converged(self) -> bool:
+        """The solution is usable: converged numerics or a valid asymptotic approximation."""
+        return self.solution.success
+
+    @property
+    def message(self) -> str:
+        return self.solution.message
+
+    # -- the quantities along the line --------------------------------------------------------------
+    def _grid(self, points: int) -> np.ndarray:
+        """Dimensionless s: ``points`` uniform plus points graded into both end layers (width ~ eps)."""
+        layer = sample_grid(self.setup.problem.epsilon, n=2, n_layer=_PROFILE_LAYER_POINTS, layer_width=20.0)
+        return np.unique(np.concatenate([np.linspace(0.0, 1.0, points), layer]))
+
+    def profile(self, points: int | None = None) -> dict[str, np.ndarray]:
+        """Arrays along the line, shape (m,) each: s, x, y, z [m], wall_tension, effective_tension [N],
+        bending_moment [N m] (magnitude), bending_strain [-], twisting_moment [N m] (constant).
+
+        ``points`` uniform points (default ``case.analysis.points``) plus points graded into both end
+        layers, so that the clamp peaks are resolved."""
+        sol, scales = self.solution, self.setup.scales
+        s = self._grid(self.case.analysis.points if points is None else points)
+        R = sol.derivative(s, 0)
+        curvature = np.linalg.norm(sol.derivative(s, 2), axis=0) / scales.length
+        return {
+            "s": s * scales.length,
+            "x": R[0] * scales.length, "y": R[1] * scales.length, "z": R[2] * scales.length,
+            "wall_tension": sol.tension(s) * scales.force,
+            "effective_tension": sol.effective_tension(s) * scales.force,
+            "bending_moment": np.linalg.norm(sol.bending_moment(s), axis=0) * scales.moment,
+            "bending_strain": curvature * self.case.section.strain_diameter / 2.0,
+            "twisting_moment": np.full(s.shape, sol.twisting_moment * scales.moment),
+        }
+
+    def profile_csv(self, points: int | None = None) -> str:
+        """:meth:`profile` as CSV text, a header line ``name [unit]`` first."""
+        prof = self.profile(points)
+        buf = io.StringIO()
+        buf.write(",".join(f"{k} [{u}]" for k, u in PROFILE_COLUMNS.items()) + "\n")
+        np.savetxt(buf, np.column_stack([prof[k] for k in PROFILE_COLUMNS]), delimiter=",", fmt="%.10g")
+        return buf.getvalue()
+
+    # -- scalars ------------------------------------------------------------------------------------
+    def summary(self) -> dict[str, Any]:
+        """Flat JSON-able dict of SI scalars (keys of issue 4; see docs/lay.md)."""
+        case, setup, sol = self.case, self.setup, self.solution
+        scales, problem = setup.scales, setup.problem
+        s = sample_grid(problem.epsilon)  # graded into both clamp layers: resolves the clamp peaks
+        curvature = np.linalg.norm(sol.derivative(s, 2), axis=0) / scales.length
+        moment = np.linalg.norm(sol.bending_moment(s), axis=0) * scales.moment
+        wall = sol.tension(s) * scales.force
+        effective = sol.effective_tension(s) * scales.force
+        ends = np.array([0.0, 1.0])
+        end_moment = np.linalg.norm(sol.bending_moment(ends), axis=0) * scales.moment
+        end_effective = sol.effective_tension(ends) * scales.force
+        end_wall = sol.tension(ends) * scales.force
+        i_max = int(np.argmax(moment))
+        max_strain = float(np.max(curvature)) * case.section.strain_diameter / 2.0
+        E = case.section.youngs_modulus
+        C = np.asarray(sol.C, float)
+        out: dict[str, Any] = {
+            "model": self.model,
+            "method": self.method,
+            "method_note": self.method_note,
+            "converged": bool(self.converged),
+            "message": self.message,
+            "section": case.section.kind,
+            "suspended_length": scales.length,
+            "layback": float(sol.derivative(1.0, 0)[0]) * scales.length,
+            "top_tension": float(end_effective[1]),
+            "bottom_tension": float(end_effective[0]),
+            "horizontal_tension": float(np.hypot(C[0], C[2])) * scales.force,
+            "top_wall_tension": float(end_wall[1]),
+            "bottom_wall_tension": float(end_wall[0]),
+            "min_wall_tension": float(np.min(wall)),
+            "max_effective_tension": float(np.max(effective)),
+            "max_bending_moment": float(moment[i_max]),
+            "max_bending_moment_position": float(s[i_max]) * scales.length,
+            "max_bending_strain": max_strain,
+            "max_bending_stress": None if E is None else E * max_strain,
+            "min_bend_radius": float(1.0 / np.max(curvature)) if np.max(curvature) > 0 else None,
+            "bottom_clamp_moment": float(end_moment[0]),
+            "top_clamp_moment": float(end_moment[1]),
+            "twisting_moment": sol.twisting_moment * scales.moment,
+            "total_twist": float(sol.total_twist),
+            "epsilon": problem.epsilon,
+            "sigma": problem.sigma,
+            "kappa": problem.kappa,
+            "a1": problem.end[0], "a2": problem.end[1], "a3": problem.end[2],
+            "beta": None if setup.catenary is None else setup.catenary.beta,
+            "near_catenary": setup.near_catenary,
+            "stern_angle_deg": float(np.degrees(case.vessel.stern_angle)),
+            "water_depth": case.environment.water_depth,
+            "mass_per_length": case.mass_per_length,
+            "displaced_mass_per_length": case.displaced_mass_per_length,
+            "submerged_weight": case.submerged_weight,
+            "bending_stiffness": case.bending_stiffness,
+            "torsional_stiffness": case.torsional_stiffness,
+            "force_scale": scales.force,
+            "moment_scale": scales.moment,
+            "max_residual": sol.diagnostics.checks.max_residual,
+        }
+        out.update(self.utilisation(max(out["max_effective_tension"], float(np.max(wall))), max_strain,
+                                    out["min_bend_radius"]))
+        out.update(self.extra)
+        return out
+
+    def utilisation(self, max_tension: float, max_strain: float, min_radius: float | None) -> dict[str, Any]:
+        """Utilisation ratios (demand / allowable; a radius: allowable / demand) and pass/fail for the
+        allowables given.  No design-code check is implied."""
+        allow = self.case.allowables
+        ratios = {}
+        if allow.tension is not None:
+            ratios["tension_utilisation"] = max_tension / allow.tension
+        if allow.bending_strain is not None:
+            ratios["bending_strain_utilisation"] = max_strain / allow.bending_strain
+        if allow.min_bend_radius is not None:
+            ratios["bend_radius_utilisation"] = (0.0 if min_radius is None else allow.min_bend_radius / min_radius)
+        if not ratios:
+            return {}
+        return {**ratios, "allowables_pass": all(r <= 1.0 for r in ratios.values())}

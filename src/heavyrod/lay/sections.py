@@ -1,0 +1,122 @@
+"""Cross-sections of a laid line: a steel pipe (with optional coating and contents) or a cable.
+
+Each section gives, per unit length, the mass m [kg/m], the bending stiffness B = EI [N m^2], the
+torsional stiffness K = GJ [N m^2] and the outer diameter that displaces water (m_f = rho_w pi D^2/4,
+Eq. 3 / Appendix A with m_f = rho_f pi a^2).  All values SI.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..errors import InputError
+
+__all__ = ["PipeSection", "CableSection", "Section"]
+
+
+def _positive(key: str, value: float, allow_zero: bool = False) -> None:
+    if not (math.isfinite(value) and (value >= 0 if allow_zero else value > 0)):
+        raise InputError(key, value, "a finite value >= 0" if allow_zero else "a finite value > 0")
+
+
+@dataclass(frozen=True)
+class PipeSection:
+    """A steel pipe [SI].
+
+    outer_diameter [m] and wall_thickness [m] of the steel; steel_density [kg/m^3];
+    youngs_modulus E [Pa]; poisson_ratio nu (K/B = 1/(1 + nu), Eq. 2); contents_density [kg/m^3]
+    (0 = empty, the water density = flooded); coating_thickness [m] and coating_density [kg/m^3] of
+    an external coating that adds mass and displacement but no stiffness.
+    """
+
+    outer_diameter: float
+    wall_thickness: float
+    steel_density: float
+    youngs_modulus: float
+    poisson_ratio: float = 0.3
+    contents_density: float = 0.0
+    coating_thickness: float = 0.0
+    coating_density: float = 0.0
+
+    def __post_init__(self):
+        for name in ("outer_diameter", "wall_thickness", "steel_density", "youngs_modulus"):
+            _positive(f"pipe.{name}", getattr(self, name))
+        for name in ("contents_density", "coating_thickness", "coating_density"):
+            _positive(f"pipe.{name}", getattr(self, name), allow_zero=True)
+        if not self.wall_thickness < self.outer_diameter / 2:
+            raise InputError("pipe.wall_thickness", self.wall_thickness,
+                             f"a wall thinner than the outer radius {self.outer_diameter / 2:.6g} m")
+        if not -1.0 < self.poisson_ratio <= 0.5:
+            raise InputError("pipe.poisson_ratio", self.poisson_ratio, "a number in (-1, 0.5]")
+
+    kind = "pipe"
+
+    @property
+    def inner_diameter(self) -> float:
+        return self.outer_diameter - 2 * self.wall_thickness
+
+    @property
+    def displacing_diameter(self) -> float:
+        """Outer diameter including the coating [m]: the diameter that displaces water."""
+        return self.outer_diameter + 2 * self.coating_thickness
+
+    @property
+    def steel_area(self) -> float:
+        return math.pi / 4 * (self.outer_diameter**2 - self.inner_diameter**2)
+
+    @property
+    def mass_per_length(self) -> float:
+        """m = steel + coating + contents [kg/m]."""
+        coating_area = math.pi / 4 * (self.displacing_diameter**2 - self.outer_diameter**2)
+        bore_area = math.pi / 4 * self.inner_diameter**2
+        return (self.steel_density * self.steel_area + self.coating_density * coating_area
+                + self.contents_density * bore_area)
+
+    @property
+    def second_moment_of_area(self) -> float:
+        """I = pi (D^4 - d^4)/64 of the steel wall [m^4]."""
+        return math.pi / 64 * (self.outer_diameter**4 - self.inner_diameter**4)
+
+    @property
+    def bending_stiffness(self) -> float:
+        """B = E I [N m^2] (steel only; the coating adds no stiffness)."""
+        return self.youngs_modulus * self.second_moment_of_area
+
+    @property
+    def torsional_stiffness(self) -> float:
+        """K = G J = E/(2(1 + nu)) 2 I = B/(1 + nu) [N m^2] (Eq. 2)."""
+        return self.bending_stiffness / (1.0 + self.poisson_ratio)
+
+    @property
+    def strain_diameter(self) -> float:
+        """Diameter at which the bending strain is evaluated: the steel outer diameter [m]."""
+        return self.outer_diameter
+
+
+@dataclass(frozen=True)
+class CableSection:
+    """A cable given by its overall properties [SI]: outer_diameter [m], mass_per_length m [kg/m],
+    bending_stiffness B = EI [N m^2], torsional_stiffness K = GJ [N m^2]."""
+
+    outer_diameter: float
+    mass_per_length: float
+    bending_stiffness: float
+    torsional_stiffness: float
+
+    def __post_init__(self):
+        for name in ("outer_diameter", "mass_per_length", "bending_stiffness", "torsional_stiffness"):
+            _positive(f"cable.{name}", getattr(self, name))
+
+    kind = "cable"
+    youngs_modulus = None  # a cable has no single E: no bending stress is reported
+
+    @property
+    def displacing_diameter(self) -> float:
+        return self.outer_diameter
+
+    @property
+    def strain_diameter(self) -> float:
+        return self.outer_diameter
+
+
+Section = PipeSection | CableSection

@@ -1,0 +1,86 @@
+"""From a dimensional lay case to the dimensionless problem of Eqs. (4)-(9), and the scales of Eq. (6).
+
+The sea-floor end is A0 = 0 with tangent B0 = i (the route direction); x runs along the route, y up
+from the sea floor, z across.  The top clamp A1 = (a1, a2, a3) and the suspended length L follow
+
+* from the stern angle (default): the near-catenary set-up of Eqs. (47)-(49), L = D/a2, layback a1 L;
+* with ``vessel.suspended_length``: a2 = D/L and a1 from the catenary of that length (Eq. 48_3), the
+  clamp tangent still from the stern angle;
+* with ``vessel.top_clamp_position`` (and ``suspended_length``): A1 = position / L directly;
+
+and a3 = lateral offset / L.  The clamp tangent B1 comes from the stern angle theta1 and the yaw psi1
+(Eq. 45).  Scales: length L, force-per-length w = m (1 - sigma) g, so epsilon^2 = B/(w L^3) (Eq. 7).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..problem import RodProblem, SpecifiedRotation, SpecifiedTorque
+from ..scales import Scales
+from .case import LayCase
+from .catenary import NearCatenary
+
+__all__ = ["LaySetup", "lay_setup"]
+
+
+@dataclass(frozen=True)
+class LaySetup:
+    """The dimensionless problem of a lay case and its scales.
+
+    problem : the clamped :class:`~heavyrod.problem.RodProblem` (sea-floor end at s = 0).
+    scales : :class:`~heavyrod.scales.Scales` (L [m], w [N/m]).
+    catenary : the catenary that placed the top clamp, or None when the position was given.
+    near_catenary : True when L and the top clamp come from the stern angle (Eqs. 47-49).
+    """
+
+    problem: RodProblem
+    scales: Scales
+    catenary: NearCatenary | None
+    near_catenary: bool
+
+    @property
+    def suspended_length(self) -> float:
+        """L [m]."""
+        return self.scales.length
+
+    @property
+    def layback(self) -> float:
+        """Horizontal distance along the route from the sea-floor end to the top clamp, a1 L [m]."""
+        return self.problem.end[0] * self.scales.length
+
+
+def lay_setup(case: LayCase) -> LaySetup:
+    """The :class:`LaySetup` of ``case`` (module docstring)."""
+    vessel, depth = case.vessel, case.environment.water_depth
+    if vessel.suspended_length is None:
+        catenary = NearCatenary.from_stern_angle(vessel.stern_angle)
+        length = catenary.length_for_depth(depth)
+    else:
+        length = vessel.suspended_length
+        catenary = None if vessel.top_clamp_position is not None else NearCatenary.from_height(depth / length)
+    scales = Scales(length=length, submerged_weight=case.submerged_weight)
+    epsilon = scales.epsilon(case.bending_stiffness)
+    if vessel.top_clamp_position is not None:
+        end, end_key = np.asarray(vessel.top_clamp_position) / length, "vessel.top_clamp_position"
+        end_value = vessel.top_clamp_position
+    else:
+        end, end_key = (catenary.a1, catenary.a2, vessel.lateral_offset / length), "vessel.lateral_offset"
+        end_value = vessel.lateral_offset
+    if vessel.clamp_torque is not None:
+        twist = SpecifiedTorque.from_moment(vessel.clamp_torque / scales.moment, epsilon, case.kappa)
+    else:
+        twist = SpecifiedRotation(0.0 if vessel.clamp_rotation is None else vessel.clamp_rotation)
+    try:
+        problem = RodProblem.from_angles(epsilon, end, vessel.stern_angle, vessel.yaw, twist=twist,
+                                         kappa=case.kappa, sigma=case.sigma, depth=depth / length)
+    except InputError as exc:
+        if exc.parameter != "end":
+            raise
+        raise InputError(end_key, end_value,
+                         f"a top clamp the line of length {length:.6g} m can reach (the straight distance "
+                         f"from the sea-floor end must be less than the suspended length)") from None
+    return LaySetup(problem=problem, scales=scales, catenary=catenary,
+                    near_catenary=vessel.suspended_length is None)
