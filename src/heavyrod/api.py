@@ -19,6 +19,8 @@ def solve(problem: RodProblem, method: str = "numeric", **options) -> RodSolutio
     """
     if not isinstance(problem, RodProblem):
         raise InputError("problem", problem, "a heavyrod.RodProblem")
+    if not isinstance(method, str):
+        raise InputError("method", method, f"one of {', '.join(METHODS)}")
     if method == "numeric":
         from .numeric import solve as _solve
     elif method == "asymptotic":

@@ -7,6 +7,8 @@ for callers that ask for ``throw=True``.
 """
 from __future__ import annotations
 
+import re
+import reprlib
 from typing import Any
 
 __all__ = [
@@ -35,7 +37,15 @@ class InputError(HeavyrodError, ValueError):
         self.parameter = parameter
         self.value = value
         self.expected = expected
-        super().__init__(f"{parameter} = {value!r} is invalid: expected {expected}")
+        super().__init__(f"{parameter} = {_short_repr(value)} is invalid: expected {expected}")
+
+
+def _short_repr(value: Any) -> str:
+    """repr(value) on one line and of bounded length, so that an error message stays one line even for
+    a huge number, a long string or a multi-line numpy array."""
+    short = reprlib.Repr()
+    short.maxstring, short.maxlong, short.maxother = 80, 40, 80
+    return re.sub(r"\s*\n\s*", " ", short.repr(value))
 
 
 class ConvergenceError(HeavyrodError, RuntimeError):

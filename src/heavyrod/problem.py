@@ -30,6 +30,7 @@ __all__ = ["RodProblem", "SpecifiedRotation", "SpecifiedTorque", "TwistCondition
 _UNIT_TOL = 1e-9      # |B| = 1 to this tolerance, or the tangent is rejected
 _REACH_MAX = 1.0      # an inextensible rod of length 1 cannot reach |A1 - A0| >= 1
 _SINGULAR_TOL = 1e-9  # |t.j| < 1 - this for the Euler-angle twist formula (Appendix B)
+_EPSILON_RANGE = (1e-150, 1e150)  # epsilon^2 must be a normal float (Eq. 9 and the moments use it)
 
 
 class Branch(str, enum.Enum):
@@ -46,7 +47,7 @@ class SpecifiedRotation:
     phi1: float = 0.0
 
     def __post_init__(self):
-        _finite("phi1", self.phi1)
+        object.__setattr__(self, "phi1", _finite("phi1", self.phi1))
 
 
 @dataclass(frozen=True)
@@ -56,13 +57,21 @@ class SpecifiedTorque:
     total_twist: float = 0.0
 
     def __post_init__(self):
-        _finite("total_twist", self.total_twist)
+        object.__setattr__(self, "total_twist", _finite("total_twist", self.total_twist))
 
     @classmethod
     def from_moment(cls, Q: float, epsilon: float, kappa: float) -> "SpecifiedTorque":
         """The condition for a given dimensionless twisting moment Q (Eq. 9 solved for Tw)."""
-        _finite("twisting_moment", Q)
-        return cls(total_twist=Q / (epsilon**2 * 2.0 * math.pi * kappa))
+        Q, epsilon, kappa = (_finite(n, v) for n, v in (("twisting_moment", Q), ("epsilon", epsilon),
+                                                          ("kappa", kappa)))
+        for name, value in (("epsilon", epsilon), ("kappa", kappa)):
+            if not value > 0:
+                raise InputError(name, value, "a finite number > 0")
+        total_twist = Q / (epsilon * epsilon * 2.0 * math.pi * kappa) if epsilon * epsilon > 0 else math.inf
+        if not math.isfinite(total_twist):
+            raise InputError("twisting_moment", Q, f"a moment for which Tw = Q / (2 pi kappa epsilon^2) is "
+                             f"finite (epsilon = {epsilon!r}, kappa = {kappa!r})")
+        return cls(total_twist=total_twist)
 
 
 TwistCondition = Union[SpecifiedRotation, SpecifiedTorque]
@@ -76,19 +85,26 @@ def kappa_from_poisson(nu: float) -> float:
     return 1.0 / (1.0 + nu)
 
 
-def _finite(name, value):
+def _finite(name, value) -> float:
+    """``float(value)`` if ``value`` is one finite real number (not a bool, string or array), else
+    InputError."""
     try:
-        ok = math.isfinite(float(value))
-    except (TypeError, ValueError):
+        if isinstance(value, (bool, np.bool_, str, bytes)) or np.ndim(value) != 0:
+            raise TypeError
+        x = float(value)
+    except (TypeError, ValueError, OverflowError):
         raise InputError(name, value, "a finite real number") from None
-    if not ok or isinstance(value, bool):
+    if not math.isfinite(x):
         raise InputError(name, value, "a finite real number")
+    return x
 
 
 def _vector(name, value) -> tuple[float, float, float]:
     try:
+        if isinstance(value, (str, bytes)) or np.asarray(value).dtype.kind in "bUS":
+            raise TypeError
         arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InputError(name, value, "three finite real numbers") from None
     if arr.shape != (3,) or not np.all(np.isfinite(arr)):
         raise InputError(name, value, "three finite real numbers")
@@ -134,27 +150,26 @@ class RodProblem:
 
     def __post_init__(self):
         set_ = object.__setattr__
-        _finite("epsilon", self.epsilon)
-        if not self.epsilon > 0:
-            raise InputError("epsilon", self.epsilon, "a finite number > 0")
-        _finite("kappa", self.kappa)
-        if not self.kappa > 0:
+        lo, hi = _EPSILON_RANGE
+        if not lo < _finite("epsilon", self.epsilon) < hi:
+            raise InputError("epsilon", self.epsilon, f"a finite number > 0 (and in ({lo:g}, {hi:g}))")
+        if not _finite("kappa", self.kappa) > 0:
             raise InputError("kappa", self.kappa, "a finite number > 0")
-        _finite("sigma", self.sigma)
-        if not 0.0 <= self.sigma < 1.0:
+        if not 0.0 <= _finite("sigma", self.sigma) < 1.0:
             raise InputError("sigma", self.sigma, "a number in [0, 1) (sigma >= 1 floats)")
         if self.depth is not None:
-            _finite("depth", self.depth)
-            set_(self, "depth", float(self.depth))
-        set_(self, "epsilon", float(self.epsilon))
-        set_(self, "kappa", float(self.kappa))
-        set_(self, "sigma", float(self.sigma))
+            set_(self, "depth", _finite("depth", self.depth))
+        for name in ("epsilon", "kappa", "sigma"):
+            set_(self, name, float(getattr(self, name)))
         set_(self, "start", _vector("start", self.start))
         set_(self, "end", _vector("end", self.end))
         set_(self, "start_tangent", _unit("start_tangent", self.start_tangent))
         set_(self, "end_tangent", _unit("end_tangent", self.end_tangent))
         if not isinstance(self.twist, (SpecifiedRotation, SpecifiedTorque)):
             raise InputError("twist", self.twist, "SpecifiedRotation(phi1) or SpecifiedTorque(total_twist)")
+        if self.given_total_twist is not None and not math.isfinite(self.twisting_moment(self.given_total_twist)):
+            raise InputError("total_twist", self.given_total_twist,
+                             "a twist whose moment Q = epsilon^2 2 pi kappa Tw (Eq. 9) is finite")
         try:
             set_(self, "branch", Branch(self.branch))
         except ValueError:

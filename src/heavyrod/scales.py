@@ -10,6 +10,7 @@ import math
 from dataclasses import dataclass
 
 from .errors import InputError
+from .problem import _finite
 
 __all__ = ["Scales"]
 
@@ -30,8 +31,9 @@ class Scales:
     def __post_init__(self):
         for name in ("length", "submerged_weight"):
             v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            if not _finite(name, v) > 0:
                 raise InputError(name, v, "a finite number > 0")
+            object.__setattr__(self, name, float(v))
 
     @property
     def force(self) -> float:
@@ -45,4 +47,14 @@ class Scales:
 
     def epsilon(self, bending_stiffness: float) -> float:
         """epsilon = sqrt(B / (w L^3)) of Eq. (7) for a bending stiffness B = EI [N m^2]."""
-        return math.sqrt(bending_stiffness / (self.submerged_weight * self.length**3))
+        if not _finite("bending_stiffness", bending_stiffness) > 0:
+            raise InputError("bending_stiffness", bending_stiffness, "a finite number > 0 [N m^2]")
+        try:
+            eps2 = bending_stiffness / (self.submerged_weight * self.length**3)
+        except (OverflowError, ZeroDivisionError):
+            eps2 = math.nan
+        if not (math.isfinite(eps2) and eps2 > 0):
+            raise InputError("bending_stiffness", bending_stiffness,
+                             f"a stiffness giving a representable epsilon^2 = B/(w L^3) with w = "
+                             f"{self.submerged_weight:g} N/m, L = {self.length:g} m")
+        return math.sqrt(eps2)

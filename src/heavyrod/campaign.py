@@ -1,0 +1,376 @@
+"""Reliability campaign over the whole feasible input space (issue 7).
+
+A case is a point ``u`` of the unit cube ``[0, 1]^N_COORDINATES``; :func:`problem_from_unit` maps it to
+a feasible :class:`~heavyrod.problem.RodProblem` (the same map feeds the hypothesis strategies of the
+test suite, ``tests/strategies.py``).  :func:`run_case` solves it and :func:`assess` sorts the outcome
+into one of the :class:`Outcome` classes -- the property of issue 7 is that only ``CONVERGED`` and
+``CLEAN_FAILURE`` ever occur:
+
+* converged: the result is marked converged, everything in it is finite and the independent
+  a-posteriori checks (:func:`heavyrod.check_solution`: Eq. 13 residual, Eq. 4 boundary conditions,
+  |R'| = 1, the twist condition of Eq. 5 or Eq. 9) hold within :data:`CHECK_TOLERANCES`;
+* clean failure: the result is marked not converged and says so in a message;
+* NaN leak: marked converged, but a non-finite number in C, Tw, Q, R, R', R'', the forces or the checks;
+* silent wrong answer: marked converged and finite, but the independent checks fail;
+* typed error: a heavyrod error raised for a feasible problem (the solvers report, they do not throw);
+* unexpected exception: anything else (a traceback), or a case that exceeded its time limit (timeout).
+
+Command line::
+
+    python -m heavyrod.campaign --cases 10000 --out docs/reliability.md [--method numeric] [--seed 0]
+        [--timeout 60] [--time-budget SECONDS]
+
+The summary (counts, the worst cases with their coordinates so that each one can be replayed with
+``problem_from_unit``, timing) is rewritten atomically every ``--flush-every`` cases, so a campaign
+stopped by its time budget or killed still leaves an honest report of the cases that ran.
+"""
+from __future__ import annotations
+
+import argparse
+import contextlib
+import enum
+import math
+import signal
+import time
+import traceback
+import warnings
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import Iterator, Sequence
+
+import numpy as np
+
+from .errors import HeavyrodError
+from .io import write_text_atomic
+from .problem import Branch, RodProblem, SpecifiedRotation, SpecifiedTorque
+from .solution import RodSolution, check_solution, sample_grid
+
+__all__ = ["N_COORDINATES", "EPSILON_RANGE", "REACH_RANGE", "THETA_MAX", "TWIST_MAX", "CHECK_TOLERANCES",
+           "Outcome", "CaseResult", "problem_from_unit", "sample_units", "assess", "run_case",
+           "CampaignSummary", "run_campaign", "main"]
+
+# -- the feasible input space -------------------------------------------------------------------------
+N_COORDINATES = 10
+EPSILON_RANGE = (1e-4, 0.2)        # log-uniform
+REACH_RANGE = (0.05, 0.95)         # |A1 - A0|: reachable and not nearly taut
+THETA_MAX = math.radians(85.0)     # |theta1| <= 85 deg keeps away from the Euler-angle singularity
+KAPPA_RANGE = (0.5, 1.0)
+SIGMA_MAX = 0.5
+TWIST_MAX = 1.0                    # |Tw| for the specified-torque condition
+COMPRESSIVE_FRACTION = 0.25
+
+
+def _lerp(u: float, lo: float, hi: float) -> float:
+    return lo + (hi - lo) * float(u)
+
+
+def problem_from_unit(u: Sequence[float]) -> RodProblem:
+    """The feasible problem at the point ``u`` of the unit cube (shape (N_COORDINATES,)).
+
+    Coordinates: 0 epsilon (log-uniform on EPSILON_RANGE); 1 the chord |A1| (REACH_RANGE); 2, 3 its
+    direction (uniform on the sphere); 4, 5 the clamp tangent B1 (uniform on the sphere cut to
+    |theta1| <= THETA_MAX); 6 kappa; 7 the twist condition (rotation for u < 1/2, else torque);
+    8 phi1 in [-pi, pi] or Tw in [-TWIST_MAX, TWIST_MAX]; 9 branch (compressive for
+    u < COMPRESSIVE_FRACTION) and sigma in [0, SIGMA_MAX).  A0 = 0 and B0 = i as in the paper.
+    """
+    u = np.clip(np.asarray(u, float), 0.0, 1.0)
+    if u.shape != (N_COORDINATES,):
+        raise ValueError(f"u must have shape ({N_COORDINATES},), got {u.shape}")
+    lo, hi = (math.log(x) for x in EPSILON_RANGE)
+    epsilon = math.exp(_lerp(u[0], lo, hi))
+    chord = _lerp(u[1], *REACH_RANGE)
+    cos_polar, azimuth = _lerp(u[2], -1.0, 1.0), _lerp(u[3], -math.pi, math.pi)
+    sin_polar = math.sqrt(max(0.0, 1.0 - cos_polar**2))
+    end = chord * np.array([sin_polar * math.cos(azimuth), cos_polar, sin_polar * math.sin(azimuth)])
+    theta1 = math.asin(_lerp(u[4], -math.sin(THETA_MAX), math.sin(THETA_MAX)))
+    psi1 = _lerp(u[5], -math.pi, math.pi)
+    if u[7] < 0.5:
+        twist = SpecifiedRotation(phi1=_lerp(u[8], -math.pi, math.pi))
+    else:
+        twist = SpecifiedTorque(total_twist=_lerp(u[8], -TWIST_MAX, TWIST_MAX))
+    if u[9] < COMPRESSIVE_FRACTION:
+        branch, sigma = Branch.COMPRESSIVE, SIGMA_MAX * u[9] / COMPRESSIVE_FRACTION
+    else:
+        branch, sigma = Branch.TENSILE, SIGMA_MAX * (u[9] - COMPRESSIVE_FRACTION) / (1 - COMPRESSIVE_FRACTION)
+    return RodProblem.from_angles(epsilon, tuple(end), theta1, psi1, twist=twist,
+                                  kappa=_lerp(u[6], *KAPPA_RANGE), sigma=min(sigma, SIGMA_MAX * (1 - 1e-12)),
+                                  branch=branch)
+
+
+def sample_units(n: int, seed: int = 0) -> np.ndarray:
+    """``n`` campaign points, shape (n, N_COORDINATES), reproducible from ``seed``."""
+    return np.random.default_rng(seed).random((n, N_COORDINATES))
+
+
+# -- the property -------------------------------------------------------------------------------------
+CHECK_TOLERANCES = {
+    "max_residual": 1e-5,       # |Eq. 13| on the check grid (a force, units w L)
+    "bc_residual": 1e-7,        # Eq. 4
+    "unit_tangent_error": 1e-7,  # | |R'| - 1 |
+    "twist_residual": 1e-6,     # |phi(1) - phi1| (rotation) or |Tw - Tw_given| (torque) [rad, turns]
+}
+"""What a result marked converged must satisfy in the independent a-posteriori checks.  The numeric
+solver's default tol is 1e-8 in position; these bounds leave room for the check grid's own quadrature
+and for the residual of Eq. 13, which carries third derivatives (errors ~ tol / epsilon^3 in layers
+are not acceptable, so the bound is absolute)."""
+
+
+class Outcome(str, enum.Enum):
+    CONVERGED = "converged"
+    CLEAN_FAILURE = "clean failure"
+    NAN_LEAK = "NaN leak"
+    SILENT_WRONG = "silent wrong answer"
+    TYPED_ERROR = "typed error"
+    UNEXPECTED = "unexpected exception"
+
+    @property
+    def acceptable(self) -> bool:
+        return self in (Outcome.CONVERGED, Outcome.CLEAN_FAILURE)
+
+
+@dataclass(frozen=True)
+class CaseResult:
+    """One case of a campaign: its outcome, why, and how long it took.
+
+    ``badness`` orders the worst cases: the largest check value relative to its tolerance (converged
+    results), or infinity for outcomes that break the property.
+    """
+
+    index: int
+    unit: tuple[float, ...]
+    method: str
+    outcome: Outcome
+    detail: str
+    seconds: float
+    epsilon: float
+    badness: float = 0.0
+    warnings: tuple[str, ...] = ()
+
+
+def _finite_everywhere(sol: RodSolution) -> str | None:
+    """Name of the first non-finite quantity of ``sol`` on the check grid, or None if all are finite."""
+    s = sample_grid(sol.problem.epsilon, n=401, n_layer=80)
+    quantities = {"C": lambda: sol.C, "total_twist": lambda: sol.total_twist,
+                  "twisting_moment": lambda: sol.twisting_moment}
+    quantities.update({f"R^({nu})": (lambda nu=nu: sol.derivative(s, nu)) for nu in range(4)})
+    quantities.update({"tension": lambda: sol.tension(s), "bending_moment": lambda: sol.bending_moment(s)})
+    for name, value in quantities.items():
+        if not np.all(np.isfinite(np.asarray(value(), float))):
+            return name
+    return None
+
+
+def assess(sol: RodSolution) -> tuple[Outcome, str, float]:
+    """Classify a returned solution: (outcome, detail, badness).  See the module docstring."""
+    marked = sol.success
+    if not marked:
+        message = sol.message
+        if not (isinstance(message, str) and message.strip()):
+            return Outcome.SILENT_WRONG, f"not converged but no message ({message!r})", math.inf
+        return Outcome.CLEAN_FAILURE, f"{sol.status.name}: {message}", 0.0
+    bad = _finite_everywhere(sol)
+    if bad is not None:
+        return Outcome.NAN_LEAK, f"non-finite {bad} in a result marked {sol.status.name}", math.inf
+    checks = check_solution(sol)
+    values = {"max_residual": checks.max_residual, "bc_residual": checks.bc_residual,
+              "unit_tangent_error": checks.unit_tangent_error}
+    if checks.twist_residual is not None:
+        values["twist_residual"] = checks.twist_residual
+    else:
+        values["twist_residual"] = abs(sol.total_twist - sol.problem.given_total_twist)
+    if not all(math.isfinite(v) for v in values.values()):
+        return Outcome.NAN_LEAK, f"non-finite a-posteriori check {values}", math.inf
+    ratios = {k: v / CHECK_TOLERANCES[k] for k, v in values.items()}
+    worst = max(ratios, key=ratios.get)
+    detail = ", ".join(f"{k}={v:.2e}" for k, v in values.items())
+    if sol.status.name == "SUCCESS" and ratios[worst] > 1.0:
+        return Outcome.SILENT_WRONG, f"checks fail ({worst}): {detail}", ratios[worst]
+    return Outcome.CONVERGED, detail, ratios[worst]
+
+
+class _Timeout(BaseException):
+    """Raised by the alarm handler; a BaseException so that no ``except Exception`` in a solver eats it."""
+
+
+@contextlib.contextmanager
+def _time_limit(seconds: float | None):
+    if not seconds or not hasattr(signal, "setitimer"):
+        yield
+        return
+
+    def _raise(signum, frame):
+        raise _Timeout
+
+    previous = signal.signal(signal.SIGALRM, _raise)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def run_case(problem: RodProblem, method: str = "numeric", *, index: int = -1, unit: Sequence[float] = (),
+             timeout: float | None = None, **options) -> CaseResult:
+    """Solve ``problem`` with ``heavyrod.solve(problem, method, **options)`` and :func:`assess` it.
+
+    Never raises for a solver failure: exceptions and timeouts become outcomes.  Warnings raised by
+    the solver are recorded (their categories), ValidityWarning included.
+    """
+    from .api import solve
+
+    t0 = time.perf_counter()
+    badness = 0.0
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            with _time_limit(timeout):
+                sol = solve(problem, method=method, **options)
+                outcome, detail, badness = assess(sol)
+        except _Timeout:
+            outcome, detail, badness = Outcome.UNEXPECTED, f"timeout after {timeout:g} s", math.inf
+        except HeavyrodError as exc:
+            outcome, detail, badness = Outcome.TYPED_ERROR, f"{type(exc).__name__}: {exc}", math.inf
+        except Exception as exc:  # the point of the campaign: record, never crash
+            tb = traceback.extract_tb(exc.__traceback__)[-1]
+            outcome = Outcome.UNEXPECTED
+            detail = f"{type(exc).__name__}: {exc} (at {tb.filename}:{tb.lineno})"
+            badness = math.inf
+    names = tuple(sorted({w.category.__name__ for w in caught}))
+    return CaseResult(index=index, unit=tuple(float(x) for x in unit), method=method, outcome=outcome,
+                      detail=detail, seconds=time.perf_counter() - t0, epsilon=problem.epsilon,
+                      badness=badness, warnings=names)
+
+
+# -- the campaign and its report ----------------------------------------------------------------------
+@dataclass
+class CampaignSummary:
+    """Counts, timing and the worst cases of a campaign; :meth:`markdown` is the report."""
+
+    method: str
+    planned: int
+    seed: int
+    results: list[CaseResult] = field(default_factory=list)
+    started: float = field(default_factory=time.time)
+    stopped_early: str = ""
+
+    def add(self, result: CaseResult) -> None:
+        self.results.append(result)
+
+    @property
+    def counts(self) -> Counter:
+        return Counter(r.outcome for r in self.results)
+
+    def worst(self, n: int = 10) -> list[CaseResult]:
+        return sorted(self.results, key=lambda r: (-r.badness, -r.seconds))[:n]
+
+    def markdown(self) -> str:
+        counts = self.counts
+        seconds = np.array([r.seconds for r in self.results]) if self.results else np.zeros(1)
+        rows = [
+            f"# Reliability campaign: `{self.method}` solver",
+            "",
+            f"Generated by `python -m heavyrod.campaign --cases {self.planned} --method {self.method} "
+            f"--seed {self.seed}` (started {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime(self.started))}).",
+            "Cases are drawn uniformly from the unit cube and mapped by `heavyrod.campaign.problem_from_unit` "
+            "(see its docstring for the feasible input space); replay a case with "
+            "`run_case(problem_from_unit(u))`.",
+            "",
+            f"- cases planned: {self.planned}",
+            f"- cases tried: {len(self.results)}" + (f" (stopped early: {self.stopped_early})"
+                                                     if self.stopped_early else ""),
+        ]
+        rows += [f"- {o.value}: {counts.get(o, 0)}" for o in Outcome]
+        with_warnings = sum(1 for r in self.results if r.warnings)
+        validity = sum(1 for r in self.results if "ValidityWarning" in r.warnings)
+        rows += [
+            f"- cases that raised warnings: {with_warnings} (ValidityWarning: {validity})",
+            f"- time per case: median {np.median(seconds):.3g} s, 95th percentile "
+            f"{np.percentile(seconds, 95):.3g} s, max {seconds.max():.3g} s, total {seconds.sum():.1f} s",
+            "",
+            "## By epsilon",
+            "",
+            "| epsilon | tried | converged | clean failures | other |",
+            "|---|---|---|---|---|",
+        ]
+        edges = np.geomspace(*EPSILON_RANGE, 5)
+        for lo, hi in zip(edges[:-1], edges[1:]):
+            group = [r for r in self.results if lo <= r.epsilon <= hi]
+            c = Counter(r.outcome for r in group)
+            other = len(group) - c[Outcome.CONVERGED] - c[Outcome.CLEAN_FAILURE]
+            rows.append(f"| {lo:.2g} - {hi:.2g} | {len(group)} | {c[Outcome.CONVERGED]} | "
+                        f"{c[Outcome.CLEAN_FAILURE]} | {other} |")
+        rows += ["", "## Failure messages", ""]
+        failures = Counter(r.detail.split(":")[0] for r in self.results if r.outcome is Outcome.CLEAN_FAILURE)
+        rows += [f"- {name}: {n}" for name, n in failures.most_common()] or ["- none"]
+        rows += ["", "## Worst cases", "",
+                 "Largest check value relative to its tolerance (converged), property violations first.", "",
+                 "| # | outcome | epsilon | seconds | detail | u |", "|---|---|---|---|---|---|"]
+        for r in self.worst():
+            u = "[" + ", ".join(f"{x:.6f}" for x in r.unit) + "]"
+            detail = r.detail.replace("|", "/")[:200]
+            rows.append(f"| {r.index} | {r.outcome.value} | {r.epsilon:.3g} | {r.seconds:.3g} | {detail} | {u} |")
+        return "\n".join(rows) + "\n"
+
+
+def run_campaign(cases: int, method: str = "numeric", *, seed: int = 0, timeout: float | None = 60.0,
+                 time_budget: float | None = None, out: str | None = None, flush_every: int = 100,
+                 progress: bool = True, **options) -> CampaignSummary:
+    """Run ``cases`` cases (fewer if ``time_budget`` [s] runs out) and return the summary; with ``out``
+    the Markdown report is rewritten atomically every ``flush_every`` cases and at the end."""
+    summary = CampaignSummary(method=method, planned=cases, seed=seed)
+    units = sample_units(cases, seed)
+    t0 = time.perf_counter()
+    bar = _progress(cases, progress)
+    try:
+        for index, unit in enumerate(units):
+            if time_budget is not None and time.perf_counter() - t0 > time_budget:
+                summary.stopped_early = f"time budget of {time_budget:g} s used up"
+                break
+            summary.add(run_case(problem_from_unit(unit), method, index=index, unit=unit, timeout=timeout,
+                                 **options))
+            bar.update(1)
+            bar.set_postfix(_postfix(summary.counts), refresh=False)
+            if out and (index + 1) % flush_every == 0:
+                write_text_atomic(out, summary.markdown())
+    except KeyboardInterrupt:
+        summary.stopped_early = "interrupted"
+    finally:
+        bar.close()
+        if out:
+            write_text_atomic(out, summary.markdown())
+    return summary
+
+
+def _postfix(counts: Counter) -> dict:
+    return {"ok": counts[Outcome.CONVERGED], "fail": counts[Outcome.CLEAN_FAILURE],
+            "BAD": sum(n for o, n in counts.items() if not o.acceptable)}
+
+
+def _progress(total: int, enabled: bool):
+    from tqdm import tqdm
+
+    return tqdm(total=total, disable=not enabled, unit="case", mininterval=2.0)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m heavyrod.campaign", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--cases", type=int, default=10000)
+    parser.add_argument("--out", default="docs/reliability.md", help="Markdown summary ('-' for stdout)")
+    parser.add_argument("--method", choices=("numeric", "asymptotic"), default="numeric")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--timeout", type=float, default=60.0, help="seconds per case (0: none)")
+    parser.add_argument("--time-budget", type=float, default=None, help="stop after this many seconds")
+    parser.add_argument("--flush-every", type=int, default=100)
+    parser.add_argument("--no-progress", action="store_true")
+    args = parser.parse_args(argv)
+    if args.cases < 1:
+        parser.error("--cases must be >= 1")
+    summary = run_campaign(args.cases, args.method, seed=args.seed, timeout=args.timeout or None,
+                           time_budget=args.time_budget, out=args.out, flush_every=args.flush_every,
+                           progress=not args.no_progress)
+    return 0 if all(o.acceptable for o in summary.counts) else 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())
