@@ -21,11 +21,10 @@ and what is expected.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field, fields
-from pathlib import Path
 from typing import Any, Mapping
 
+from ..config import load_toml
 from ..errors import InputError
 from .sections import CableSection, PipeSection, Section
 from .units import si_value
@@ -241,16 +240,7 @@ class LayCase:
     @classmethod
     def from_toml(cls, path) -> "LayCase":
         """A case from a TOML file; a missing, unreadable or malformed file is an InputError naming it."""
-        path = Path(path)
-        try:
-            text = path.read_bytes().decode("utf-8")
-            mapping = tomllib.loads(text)
-        except OSError as exc:
-            raise InputError("config", str(path), f"a readable TOML file ({exc.strerror or exc})") from None
-        except UnicodeDecodeError:
-            raise InputError("config", str(path), "a UTF-8 text TOML file") from None
-        except tomllib.TOMLDecodeError as exc:
-            raise InputError("config", str(path), f"valid TOML ({exc})") from None
+        mapping = load_toml(path)
         return cls.from_mapping(mapping)
 
 
