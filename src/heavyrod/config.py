@@ -208,6 +208,8 @@ def problem_from_mapping(mapping: dict) -> tuple[RodProblem, dict]:
 def _in_table(exc: InputError, p: dict) -> InputError:
     """Re-address an error of RodProblem to the key of the case file that holds the value."""
     name = exc.parameter
+    if name.startswith("problem."):
+        return exc
     if name == "end_tangent" and "end_tangent" not in p:
         value = {k: p[k] for k in ("theta1_deg", "psi1_deg") if k in p}
         return InputError("problem.theta1_deg", value, exc.expected)
