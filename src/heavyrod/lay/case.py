@@ -194,6 +194,10 @@ class LayCase:
             if not self.vessel.suspended_length > self.environment.water_depth:
                 raise InputError("vessel.suspended_length", self.vessel.suspended_length,
                                  f"a length > the water depth {self.environment.water_depth:.6g} m")
+        if self.seabed.model == "clamped":
+            from .setup import lay_setup  # the clamped end geometry must be reachable (setup imports us)
+
+            lay_setup(self)
 
     # -- section properties and the groups of Eq. (6) ---------------------------------------------
     @property
