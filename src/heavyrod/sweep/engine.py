@@ -1,0 +1,205 @@
+"""Execution: chunks of neighbouring points, each solved in order with warm starts; chunks distributed.
+
+The plan depends on the sweep definition only, never on the engine: points are grouped by all but
+the last dimension and split into runs of ``chunk_size`` along the last one.  A chunk is solved in
+order, each point warm-started from the previous converged one (a failed warm start falls back to a
+cold start), so a point's result depends on its chunk only -- in-process and on any Dask cluster the
+same chunks give the same numbers.  On a resumed sweep a chunk holds only its missing points; their
+warm starts differ, so resumed points agree with an uninterrupted run to the solver tolerance.
+
+Engines: in-process (``client=None``); a :class:`distributed.LocalCluster` of worker processes on the
+loopback interface (:func:`local_cluster`); an existing scheduler (:func:`connect`).  Tasks are
+retried when a worker dies (``retries``; Dask also reschedules the tasks of a lost worker).
+"""
+from __future__ import annotations
+
+import contextlib
+import logging
+import time
+import traceback
+from dataclasses import dataclass
+from itertools import groupby
+from typing import Any, Callable, Iterator
+
+from ..errors import InputError
+from .kinds import KINDS, Kind
+from .spec import Point, SweepSpec
+from .store import ERROR, INVALID_INPUT, PointRecord, PointStore
+
+__all__ = ["plan_chunks", "run_point", "solve_chunk", "compute", "local_cluster", "connect",
+           "DEFAULT_CHUNK_SIZE"]
+
+logger = logging.getLogger(__name__)
+
+DEFAULT_CHUNK_SIZE = 10   # points per chunk along the last axis when sweep.chunk_size is not given
+DEFAULT_RETRIES = 3
+
+
+def plan_chunks(spec: SweepSpec, done: set[str] = frozenset()) -> list[list[Point]]:
+    """The chunks (lists of points, in solve order) of the points whose key is not in ``done``.
+
+    Each point key appears once (identical points are solved once)."""
+    size = spec.chunk_size or DEFAULT_CHUNK_SIZE
+    seen = set(done)
+    chunks = []
+    for _, line in groupby(spec.points(), key=lambda p: p.index[:-1]):
+        line = list(line)
+        for start in range(0, len(line), size):
+            chunk = []
+            for point in line[start:start + size]:
+                if point.key not in seen:
+                    seen.add(point.key)
+                    chunk.append(point)
+            if chunk:
+                chunks.append(chunk)
+    return chunks
+
+
+def _record(key: str, outputs: dict, seconds: float) -> PointRecord:
+    outputs = dict(outputs)
+    converged = bool(outputs.pop("converged", False))
+    message = str(outputs.pop("message", "") or "")
+    status = outputs.pop("status", None) or ("SUCCESS" if converged else "NOT_CONVERGED")
+    return PointRecord(key=key, status=str(status), converged=converged, message=message,
+                       outputs=outputs, seconds=seconds)
+
+
+def run_point(kind: Kind, key: str, mapping: dict, guess: Any = None) -> tuple[PointRecord, Any]:
+    """Build and run one point; never raises for a failed point (it is recorded).
+
+    Returns the record and the solution to warm-start the next point from (None if it failed)."""
+    t0 = time.perf_counter()
+    try:
+        case = kind.build(mapping)
+    except InputError as exc:
+        return PointRecord(key, INVALID_INPUT, False, str(exc), seconds=time.perf_counter() - t0), None
+    attempts = (guess, None) if guess is not None else (None,)
+    for attempt in attempts:
+        try:
+            outputs, solution = kind.run(case, attempt)
+        except Exception as exc:  # noqa: BLE001 -- a failed point is data, never fatal to the sweep
+            logger.debug("sweep point %s failed:\n%s", key, traceback.format_exc())
+            status = INVALID_INPUT if isinstance(exc, InputError) else ERROR
+            record = PointRecord(key, status, False, f"{type(exc).__name__}: {exc}",
+                                 seconds=time.perf_counter() - t0)
+            solution = None
+        else:
+            record = _record(key, outputs, time.perf_counter() - t0)
+        if record.converged:
+            break
+    return record, solution
+
+
+def solve_chunk(kind_name: str, items: list[tuple[str, dict]], warm_start: bool,
+                store_dir: str | None = None,
+                on_record: Callable[[PointRecord], None] | None = None) -> list[PointRecord]:
+    """Solve the points ``items`` = [(key, raw mapping), ...] in order (the task of one chunk).
+
+    With ``store_dir`` each record is persisted as soon as it is finished."""
+    kind = KINDS[kind_name]
+    store = None if store_dir is None else PointStore(store_dir)
+    guess = None
+    records = []
+    for key, mapping in items:
+        record, solution = run_point(kind, key, mapping, guess if warm_start else None)
+        guess = solution
+        if store is not None:
+            store.save(record)
+        if on_record is not None:
+            on_record(record)
+        records.append(record)
+    return records
+
+
+@dataclass(frozen=True)
+class ComputeStats:
+    """What one :func:`compute` call did: points ``computed`` now (``failed`` of them not converged),
+    and chunks ``lost`` (tasks that failed on the cluster; their points stay missing in the store)."""
+
+    computed: int
+    failed: int
+    lost: int
+
+
+def compute(spec: SweepSpec, store: PointStore, *, client=None, worker_writes: bool | None = None,
+            retries: int = DEFAULT_RETRIES, on_record: Callable[[PointRecord], None] | None = None,
+            on_chunk: Callable[[list[PointRecord]], None] | None = None) -> tuple[dict[str, PointRecord], ComputeStats]:
+    """Solve every point of ``spec`` that is not in ``store`` and persist it there.
+
+    ``client``: None runs in-process; else a :class:`distributed.Client`.  ``worker_writes``: workers
+    write their points to the store themselves as they finish (default: in-process and on a
+    LocalCluster, where the store is on the same file system); otherwise the client writes each
+    chunk as it completes.  ``on_record`` is called per point in-process, ``on_chunk`` per chunk.
+    Returns the records computed now (key -> record) and the :class:`ComputeStats`."""
+    chunks = plan_chunks(spec, store.keys())
+    records: dict[str, PointRecord] = {}
+    lost = 0
+    if client is None:
+        for chunk in chunks:
+            done = solve_chunk(spec.kind, [(p.key, p.mapping) for p in chunk], spec.warm_start,
+                               str(store.directory), on_record)
+            records.update((r.key, r) for r in done)
+            if on_chunk is not None:
+                on_chunk(done)
+    else:
+        from distributed import as_completed
+        if worker_writes is None:
+            worker_writes = _is_local(client)
+        store_dir = str(store.directory) if worker_writes else None
+        futures = {client.submit(solve_chunk, spec.kind, [(p.key, p.mapping) for p in chunk], spec.warm_start,
+                                 store_dir, key=f"heavyrod-sweep-{chunk[0].key}", retries=retries,
+                                 pure=False): chunk for chunk in chunks}
+        for future in as_completed(futures):
+            try:
+                done = future.result()
+            except Exception as exc:  # noqa: BLE001 -- a lost task leaves its points missing, not the sweep
+                logger.warning("a sweep task failed on the cluster (%s: %s); its %d points are left for a "
+                               "rerun", type(exc).__name__, exc, len(futures[future]))
+                lost += 1
+                continue
+            for record in done:
+                if not worker_writes:
+                    store.save(record)
+                records[record.key] = record
+            if on_chunk is not None:
+                on_chunk(done)
+    failed = sum(not r.converged for r in records.values())
+    return records, ComputeStats(computed=len(records), failed=failed, lost=lost)
+
+
+def _is_local(client) -> bool:
+    from distributed import LocalCluster
+    return isinstance(getattr(client, "cluster", None), LocalCluster)
+
+
+@contextlib.contextmanager
+def local_cluster(workers: int, *, dashboard: bool = True) -> Iterator[Any]:
+    """A :class:`distributed.Client` on a LocalCluster of ``workers`` single-threaded worker processes,
+    listening on the loopback interface only; the dashboard (if bokeh is installed) on a free port."""
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise InputError("workers", workers, "an integer >= 1")
+    from distributed import Client, LocalCluster
+    dashboard_address = "127.0.0.1:0" if dashboard and _has_bokeh() else None
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=dashboard_address, silence_logs=logging.ERROR) as cluster, \
+            Client(cluster) as client:
+        yield client
+
+
+@contextlib.contextmanager
+def connect(address: str, *, timeout: float = 30.0) -> Iterator[Any]:
+    """A :class:`distributed.Client` connected to the scheduler at ``address`` (e.g.
+    ``tcp://10.0.0.5:8786``); InputError if it cannot be reached.  The workers must have heavyrod
+    installed."""
+    from distributed import Client
+    try:
+        client = Client(address, timeout=timeout)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise InputError("scheduler", address, f"the address of a reachable Dask scheduler ({exc})") from None
+    with client:
+        yield client
+
+
+def _has_bokeh() -> bool:
+    import importlib.util
+    return importlib.util.find_spec("bokeh") is not None

@@ -1,0 +1,108 @@
+"""What a sweep point is: how a raw mapping becomes a case object, and how a case is run.
+
+Two kinds, each a thin adapter over a front end (no physics here):
+
+* ``"problem"``: the dimensionless schema of ``heavyrod solve case.toml``
+  (:func:`heavyrod.config.problem_from_mapping`), solved by :func:`heavyrod.solve`; the outputs are
+  :func:`heavyrod.report.solution_scalars` (all dimensionless).
+* ``"lay"``: :meth:`heavyrod.lay.LayCase.from_mapping`, run by :func:`heavyrod.lay.analyse`; the outputs
+  are :meth:`heavyrod.lay.LayResult.summary` (SI).
+
+``run(case, guess)`` returns ``(outputs, solution)``: the flat dict of scalars (with ``converged``,
+``message`` and, where known, ``status``) and the solution to warm-start the next point from (None
+when the point did not converge, or the kind cannot warm-start).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Callable
+
+__all__ = ["Kind", "KINDS", "infer_kind"]
+
+
+@dataclass(frozen=True)
+class Kind:
+    """name; build(mapping) -> case (raises InputError); run(case, guess) -> (outputs, solution);
+    units(output name) -> unit string ("1" dimensionless, None for labels/counts)."""
+
+    name: str
+    build: Callable[[dict], Any]
+    run: Callable[[Any, Any], tuple[dict, Any]]
+    units: Callable[[str], str | None]
+
+
+# -- the dimensionless problem ---------------------------------------------------------------------
+def _build_problem(mapping: dict):
+    from ..config import problem_from_mapping
+    return problem_from_mapping(mapping)
+
+
+def _run_problem(case, guess) -> tuple[dict, Any]:
+    from ..api import solve
+    from ..config import solver_options
+    from ..report import solution_scalars
+    problem, options = case
+    kwargs = solver_options(options)
+    if guess is not None and options["method"] == "numeric":
+        kwargs["initial_guess"] = guess
+    sol = solve(problem, method=options["method"], **kwargs)
+    return solution_scalars(sol), (sol if sol.converged else None)
+
+
+_PROBLEM_LABELS = {"method", "status", "message", "iterations", "n_nodes", "converged"}
+
+
+def _problem_units(name: str) -> str | None:
+    if name in _PROBLEM_LABELS:
+        return None
+    return "s" if name == "solve_seconds" else "1"
+
+
+# -- the lay case --------------------------------------------------------------------------------
+def _build_lay(mapping: dict):
+    from ..lay import LayCase
+    return LayCase.from_mapping(mapping)
+
+
+def _run_lay(case, guess) -> tuple[dict, Any]:
+    from ..lay import analyse
+    # the clamped model's solution is a RodSolution of the same kind of problem: a valid initial guess
+    warm = guess is not None and case.seabed.model == "clamped" and case.analysis.method in ("auto", "numeric")
+    result = analyse(case, **({"initial_guess": guess} if warm else {}))
+    outputs = result.summary()
+    outputs.setdefault("status", result.solution.status.name)
+    usable = result.converged and result.method == "numeric" and result.solution.converged
+    return outputs, (result.solution if usable else None)
+
+
+# Units of LayResult.summary() keys (SI, issue 4 names); anything not listed is reported without units.
+_LAY_UNITS = {
+    "suspended_length": "m", "layback": "m", "water_depth": "m", "min_bend_radius": "m",
+    "max_bending_moment_position": "m", "max_sagbend_moment_position": "m", "touchdown_position": "m",
+    "layback_from_touchdown": "m",
+    "top_tension": "N", "bottom_tension": "N", "horizontal_tension": "N", "top_wall_tension": "N",
+    "bottom_wall_tension": "N", "min_wall_tension": "N", "max_effective_tension": "N", "force_scale": "N",
+    "max_bending_moment": "N m", "bottom_clamp_moment": "N m", "top_clamp_moment": "N m",
+    "twisting_moment": "N m", "moment_scale": "N m", "max_sagbend_moment": "N m",
+    "max_bending_strain": "1", "max_sagbend_strain": "1", "max_bending_stress": "Pa",
+    "total_twist": "1", "epsilon": "1", "sigma": "1", "kappa": "1", "a1": "1", "a2": "1", "a3": "1",
+    "beta": "1", "max_residual": "1", "stern_angle_deg": "deg",
+    "mass_per_length": "kg/m", "displaced_mass_per_length": "kg/m", "submerged_weight": "N/m",
+    "bending_stiffness": "N m^2", "torsional_stiffness": "N m^2",
+    "tension_utilisation": "1", "bending_strain_utilisation": "1", "bend_radius_utilisation": "1",
+}
+
+
+def _lay_units(name: str) -> str | None:
+    return _LAY_UNITS.get(name)
+
+
+KINDS: dict[str, Kind] = {
+    "problem": Kind("problem", _build_problem, _run_problem, _problem_units),
+    "lay": Kind("lay", _build_lay, _run_lay, _lay_units),
+}
+
+
+def infer_kind(base: dict) -> str:
+    """"lay" when the base case has a [pipe] or [cable] table, else "problem"."""
+    return "lay" if isinstance(base, dict) and ("pipe" in base or "cable" in base) else "problem"
