@@ -1,0 +1,583 @@
+"""A generic Gauss-Legendre collocation solver for two-point boundary-value problems.
+
+Solves ``y' = f(x, y, p)`` on ``[a, b]`` with ``bc(y(a), y(b), p) = 0`` (``n`` states, ``k`` unknown
+parameters, ``n + k`` boundary conditions), with the calling convention of
+:func:`scipy.integrate.solve_bvp`.  The file reads in the order of the method:
+
+1. Tableau: ``s``-stage Gauss-Legendre collocation (Ascher, Mattheij & Russell, *Numerical Solution
+   of Boundary Value Problems for ODEs*, SIAM 1995, Sec. 5.4-5.6; the method of COLNEW).  On each mesh
+   interval ``[x_i, x_i + h_i]`` the solution is a polynomial ``u`` of degree ``s`` with
+   ``u(x_i) = y_i`` and ``u' = f(x, u, p)`` at the ``s`` Gauss points ``x_i + c_j h_i``.  Mesh values are
+   superconvergent, O(h^(2s)); the polynomial between mesh points is O(h^(s+1)) (stage order ``s``).
+2. Residual: stage equations ``Y_ij - y_i - h_i sum_l A_jl F_il = 0`` and continuity
+   ``y_(i+1) - y_i - h_i sum_j b_j F_ij = 0`` with ``F_ij = f(x_i + c_j h_i, Y_ij, p)``.
+3. Newton with condensation: the linearised stage equations are eliminated interval by interval
+   (batched dense solves), leaving a block-bidiagonal system in the mesh corrections ``dy_i`` and ``dp``
+   (drawn below) that is solved by a sparse LU with partial pivoting (stable for dichotomic, stiff
+   problems, unlike compactification).  Steps are damped by an Armijo line search on the residual.
+4. Error estimate: the problem is re-solved on the mesh with every interval halved; the difference
+   of the two collocation polynomials at the fine Gauss points (and of the parameters) estimates the
+   error of the coarse solution, hence bounds the error of the (returned) fine one.
+5. Mesh refinement equidistributing that estimate (the error per interval scales as h^(s+1)).
+
+Condensed Newton system (``n`` columns per mesh node, ``k`` parameter columns at the right)::
+
+      dy_0   dy_1   dy_2  ...  dy_N     dp
+    [  Ba                       Bb      Bp  ]   boundary conditions     (n + k rows)
+    [ -G_0    I                        -P_0 ]   continuity, interval 0  (n rows)
+    [        -G_1    I                 -P_1 ]   continuity, interval 1
+    [                 ...   ...         ... ]
+    [               -G_(N-1)    I    -P_(N-1)]
+"""
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Callable
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from ..solution import Status
+
+__all__ = ["GaussLegendre", "CollocationResult", "CollocationPolynomial", "solve_collocation",
+           "refine_mesh"]
+
+
+# -- 1. the tableau ----------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class GaussLegendre:
+    """The ``stages``-point Gauss-Legendre collocation tableau on [0, 1].
+
+    Attributes (``s = stages``): ``c`` nodes, shape (s,); ``A`` shape (s, s) with
+    ``A_jl = int_0^c_j L_l``; ``b`` weights, shape (s,); ``P`` shape (s, s), monomial coefficients of
+    the Lagrange basis, ``L_l(t) = sum_m P[m, l] t^m``.
+    """
+
+    stages: int
+
+    @property
+    def order(self) -> int:
+        """Order at mesh points (superconvergence), 2 s."""
+        return 2 * self.stages
+
+    @property
+    def stage_order(self) -> int:
+        """Order of the collocation polynomial between mesh points, s + 1."""
+        return self.stages + 1
+
+    @property
+    def c(self) -> np.ndarray:
+        return _tableau(self.stages)[0]
+
+    @property
+    def A(self) -> np.ndarray:
+        return _tableau(self.stages)[1]
+
+    @property
+    def b(self) -> np.ndarray:
+        return _tableau(self.stages)[2]
+
+    @property
+    def P(self) -> np.ndarray:
+        return _tableau(self.stages)[3]
+
+    def basis(self, theta: np.ndarray, nu: int) -> np.ndarray:
+        """Weights ``W`` (shape (m, s)) such that ``u^(nu)(x_i + theta h) = [y_i] + h^(1-nu) W @ F_i``.
+
+        nu = 0: integrated Lagrange basis ``int_0^theta L_l`` (add ``y_i``); nu = 1: ``L_l(theta)``;
+        nu = 2: ``L_l'(theta)``.
+        """
+        s = self.stages
+        P = self.P
+        m = np.arange(s)
+        theta = np.asarray(theta, float)[:, None]
+        if nu == 0:
+            return (theta ** (m + 1) / (m + 1)) @ P
+        if nu == 1:
+            return (theta ** m) @ P
+        if nu == 2:
+            return (m[1:] * theta ** (m[1:] - 1)) @ P[1:]
+        raise ValueError(f"nu must be 0, 1 or 2, got {nu}")
+
+
+@lru_cache(maxsize=None)
+def _tableau(s: int):
+    x, _ = np.polynomial.legendre.leggauss(s)
+    c = 0.5 * (x + 1.0)
+    V = c[:, None] ** np.arange(s)[None, :]          # V[j, m] = c_j^m
+    P = np.linalg.inv(V)                              # L_l(t) = sum_m P[m, l] t^m
+    m = np.arange(s)
+    A = (c[:, None] ** (m + 1) / (m + 1)) @ P         # A_jl = int_0^c_j L_l
+    b = (1.0 / (m + 1)) @ P                           # b_l = int_0^1 L_l
+    for arr in (c, A, b, P):
+        arr.setflags(write=False)
+    return c, A, b, P
+
+
+# -- the interpolant -----------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class CollocationPolynomial:
+    """The piecewise collocation polynomial: ``sol(x, nu)`` -> d^nu y/dx^nu, shape (n, m) (nu = 0, 1, 2).
+
+    Attributes: ``x`` mesh, shape (N+1,); ``y`` mesh values, shape (n, N+1); ``F`` the derivatives at
+    the Gauss points, shape (N, s, n); ``tableau``.
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    F: np.ndarray
+    tableau: GaussLegendre
+
+    def __call__(self, x, nu: int = 0) -> np.ndarray:
+        x = np.atleast_1d(np.asarray(x, float))
+        i = np.clip(np.searchsorted(self.x, x, side="right") - 1, 0, self.x.size - 2)
+        h = self.x[i + 1] - self.x[i]
+        theta = (x - self.x[i]) / h
+        W = self.tableau.basis(theta, nu)                            # (m, s)
+        val = np.einsum("ms,msn->nm", W, self.F[i])
+        if nu == 0:
+            return self.y[:, i] + h * val
+        return val / h ** (nu - 1)
+
+
+# -- the result ----------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class CollocationResult:
+    """Outcome of :func:`solve_collocation`.
+
+    Attributes
+    ----------
+    status : :class:`~heavyrod.solution.Status` (SUCCESS, MAX_NODES, MAX_ITERATIONS, SINGULAR, NOT_FINITE).
+    sol : the :class:`CollocationPolynomial` (on the finest mesh solved), ``sol(x, nu)``.
+    x : that mesh, shape (N+1,); ``y``: the solution there, shape (n, N+1).
+    p : the parameters, shape (k,) (empty if there are none).
+    error_estimate : max over the mesh of the estimated error (scaled by 1 + |y|), from the solve on
+        the halved mesh; also covers ``p``.  ``inf`` when no estimate was obtained.
+    iterations : Newton iterations in total (all meshes).
+    refinements : number of meshes solved.
+    note : what happened, human readable.
+    """
+
+    status: Status
+    sol: CollocationPolynomial | None
+    x: np.ndarray
+    y: np.ndarray
+    p: np.ndarray
+    error_estimate: float
+    iterations: int
+    refinements: int
+    note: str = ""
+
+    @property
+    def success(self) -> bool:
+        return self.status is Status.SUCCESS
+
+    @property
+    def message(self) -> str:
+        return self.status.value + (f" ({self.note})" if self.note else "")
+
+    @property
+    def n_nodes(self) -> int:
+        return int(self.x.size)
+
+
+# -- 2. the collocation residual --------------------------------------------------------------------
+@dataclass
+class _Problem:
+    """The user functions wrapped to the internal point-major layout (arrays of shape (m, n))."""
+
+    fun: Callable
+    bc: Callable
+    fun_jac: Callable | None
+    bc_jac: Callable | None
+    n: int
+    k: int
+
+    def f(self, x, Y, p):
+        """Y shape (m, n) -> f, shape (m, n)."""
+        return np.asarray(self.fun(x, Y.T, p) if self.k else self.fun(x, Y.T), float).T
+
+    def jac(self, x, Y, p, F):
+        """df/dy shape (m, n, n), df/dp shape (m, n, k)."""
+        if self.fun_jac is not None:
+            out = self.fun_jac(x, Y.T, p) if self.k else self.fun_jac(x, Y.T)
+            if self.k:
+                dfy, dfp = out
+                return np.moveaxis(np.asarray(dfy, float), -1, 0), np.moveaxis(np.asarray(dfp, float), -1, 0)
+            return np.moveaxis(np.asarray(out, float), -1, 0), np.zeros((x.size, self.n, 0))
+        return _fd_fun_jac(self, x, Y, p, F)
+
+    def bcv(self, ya, yb, p):
+        return np.asarray(self.bc(ya, yb, p) if self.k else self.bc(ya, yb), float)
+
+    def bcj(self, ya, yb, p, r):
+        if self.bc_jac is not None:
+            out = self.bc_jac(ya, yb, p) if self.k else self.bc_jac(ya, yb)
+            if self.k:
+                return tuple(np.asarray(a, float) for a in out)
+            return np.asarray(out[0], float), np.asarray(out[1], float), np.zeros((self.n, 0))
+        return _fd_bc_jac(self, ya, yb, p, r)
+
+
+def _fd_fun_jac(prob, x, Y, p, F):
+    """Forward-difference Jacobians (fallback when no fun_jac is given)."""
+    m, n = Y.shape
+    dfy = np.empty((m, n, n))
+    for a in range(n):
+        step = 1.5e-8 * (1.0 + np.abs(Y[:, a]))
+        Yp = Y.copy()
+        Yp[:, a] += step
+        dfy[:, :, a] = (prob.f(x, Yp, p) - F) / step[:, None]
+    dfp = np.empty((m, n, prob.k))
+    for a in range(prob.k):
+        step = 1.5e-8 * (1.0 + abs(p[a]))
+        pp = p.copy()
+        pp[a] += step
+        dfp[:, :, a] = (prob.f(x, Y, pp) - F) / step
+    return dfy, dfp
+
+
+def _fd_bc_jac(prob, ya, yb, p, r):
+    n, k = prob.n, prob.k
+    out = []
+    for base, size in ((ya, n), (yb, n), (p, k)):
+        J = np.empty((n + k, size))
+        for a in range(size):
+            step = 1.5e-8 * (1.0 + abs(base[a]))
+            pert = base.copy()
+            pert[a] += step
+            args = [ya, yb, p]
+            args[len(out)] = pert
+            J[:, a] = (prob.bcv(*args) - r) / step
+        out.append(J)
+    return tuple(out)
+
+
+@dataclass
+class _State:
+    """Discrete unknowns: mesh values ``y`` (N+1, n), stage values ``Y`` (N, s, n), parameters ``p`` (k,)."""
+
+    y: np.ndarray
+    Y: np.ndarray
+    p: np.ndarray
+
+    def axpy(self, lam, d: "_State") -> "_State":
+        return _State(self.y + lam * d.y, self.Y + lam * d.Y, self.p + lam * d.p)
+
+    def finite(self) -> bool:
+        return bool(np.all(np.isfinite(self.y)) and np.all(np.isfinite(self.Y)) and np.all(np.isfinite(self.p)))
+
+
+def _stage_points(x, tab):
+    h = np.diff(x)
+    return x[:-1, None] + tab.c[None, :] * h[:, None], h          # (N, s), (N,)
+
+
+def _residual(prob, x, z: _State, tab):
+    """Stage residuals G (N, s, n), continuity residuals H (N, n), BC residual (n+k,) and F (N, s, n)."""
+    xs, h = _stage_points(x, tab)
+    N, s = xs.shape
+    F = prob.f(xs.ravel(), z.Y.reshape(N * s, prob.n), z.p).reshape(N, s, prob.n)
+    G = z.Y - z.y[:-1, None, :] - h[:, None, None] * np.einsum("jl,iln->ijn", tab.A, F)
+    H = z.y[1:] - z.y[:-1] - h[:, None] * np.einsum("j,ijn->in", tab.b, F)
+    B = prob.bcv(z.y[0], z.y[-1], z.p)
+    return G, H, B, F
+
+
+# -- 3. Newton's method with condensation -----------------------------------------------------------
+@lru_cache(maxsize=64)
+def _pattern(N: int, n: int, k: int):
+    """Row and column indices of the condensed matrix (see the module docstring), in the data order of
+    :func:`_assemble`."""
+    nb = n + k
+    rows, cols = [], []
+    # BC rows: Ba (nb x n) at column block 0, Bb at block N, Bp at the parameter columns
+    r = np.arange(nb)
+    for c0, width in ((0, n), (N * n, n), ((N + 1) * n, k)):
+        rr, cc = np.meshgrid(r, c0 + np.arange(width), indexing="ij")
+        rows.append(rr.ravel())
+        cols.append(cc.ravel())
+    # continuity rows of interval i: -Gamma_i at block i, I at block i+1, -Phi_i at the parameters
+    i = np.arange(N)[:, None, None]
+    a = np.arange(n)[None, :, None]
+    for block_col, width in ((i * n, n), ((i + 1) * n, n), (np.full_like(i, (N + 1) * n), k)):
+        bb = np.arange(width)[None, None, :]
+        rr = nb + i * n + a + 0 * bb
+        cc = block_col + bb + 0 * a
+        rows.append(rr.ravel())
+        cols.append(cc.ravel())
+    rows = np.concatenate(rows)
+    cols = np.concatenate(cols)
+    size = (N + 1) * n + k
+    # CSC ordering, computed once: permutation of the data and the CSC index arrays
+    order = np.lexsort((rows, cols))
+    indptr = np.searchsorted(cols[order], np.arange(size + 1))
+    return order, rows[order].astype(np.int32), indptr.astype(np.int32), size
+
+
+class _Linearisation:
+    """The condensed Newton matrix at one state, factorised, and the map residual -> correction."""
+
+    def __init__(self, prob, x, z: _State, tab, F):
+        xs, h = _stage_points(x, tab)
+        N, s = xs.shape
+        n, k = prob.n, prob.k
+        self.N, self.s, self.n, self.k, self.h, self.tab = N, s, n, k, h, tab
+        Jy, Jp = prob.jac(xs.ravel(), z.Y.reshape(N * s, n), z.p, F.reshape(N * s, n))
+        Jy = Jy.reshape(N, s, n, n)
+        Jp = Jp.reshape(N, s, n, k)
+        # M = I - h (A kron I) blockdiag(J_il), shape (N, s n, s n)
+        M = -h[:, None, None, None, None] * tab.A[None, :, None, :, None] * Jy[:, None, :, :, :].transpose(0, 1, 3, 2, 4)
+        M = M.reshape(N, s * n, s * n)
+        M[:, np.arange(s * n), np.arange(s * n)] += 1.0
+        # right-hand sides E (identities stacked) and h (A kron I) P
+        E = np.broadcast_to(np.tile(np.eye(n), (s, 1)), (N, s * n, n))
+        AP = h[:, None, None, None] * np.einsum("jl,ilnq->ijnq", tab.A, Jp)
+        rhs = np.concatenate([E, AP.reshape(N, s * n, k)], axis=2)
+        self.Minv = np.linalg.inv(M)
+        W = self.Minv @ rhs                                              # (N, s n, n + k)
+        self.Wy, self.Wp = W[:, :, :n], W[:, :, n:]
+        # K = h [b_1 J_i1, ..., b_s J_is], shape (N, n, s n)
+        self.K = (h[:, None, None, None] * tab.b[None, :, None, None] * Jy).transpose(0, 2, 1, 3).reshape(N, n, s * n)
+        Gamma = np.eye(n)[None] + self.K @ self.Wy
+        Phi = self.K @ self.Wp + h[:, None, None] * np.einsum("j,ijnq->inq", tab.b, Jp)
+        Ba, Bb, Bp = prob.bcj(z.y[0], z.y[-1], z.p, prob.bcv(z.y[0], z.y[-1], z.p))
+        data = np.concatenate([Ba.ravel(), Bb.ravel(), Bp.ravel(), (-Gamma).ravel(),
+                               np.broadcast_to(np.eye(n), (N, n, n)).ravel(), (-Phi).ravel()])
+        order, indices, indptr, size = _pattern(N, n, k)
+        S = sp.csc_matrix((data[order], indices, indptr), shape=(size, size))
+        self.lu = spla.splu(S)
+
+    def correction(self, G, H, B) -> _State:
+        """Newton correction solving J dz = -(G, H, B) with the stored factorisation."""
+        N, s, n, k = self.N, self.s, self.n, self.k
+        g = np.einsum("iab,ib->ia", self.Minv, G.reshape(N, s * n))
+        rhs = np.concatenate([-B, (-H - np.einsum("iab,ib->ia", self.K, g)).ravel()])
+        sol = self.lu.solve(rhs)
+        dy = sol[:(N + 1) * n].reshape(N + 1, n)
+        dp = sol[(N + 1) * n:]
+        dY = (np.einsum("iab,ib->ia", self.Wy, dy[:-1]) + self.Wp @ dp - g).reshape(N, s, n)
+        return _State(dy, dY, dp)
+
+
+def _norm(d: _State, z: _State) -> float:
+    """Max norm of a correction, scaled by 1 + |z| componentwise (the convergence test)."""
+    return max(float(np.max(np.abs(d.y) / (1.0 + np.abs(z.y)), initial=0.0)),
+               float(np.max(np.abs(d.Y) / (1.0 + np.abs(z.Y)), initial=0.0)),
+               float(np.max(np.abs(d.p) / (1.0 + np.abs(z.p)), initial=0.0)))
+
+
+@dataclass(frozen=True)
+class _NewtonOutcome:
+    status: Status
+    z: _State
+    F: np.ndarray | None
+    iterations: int
+
+
+def _cost(G, H, B) -> float:
+    """Sum of squares of the collocation residual (the merit function of the line search)."""
+    return float(np.sum(G * G) + np.sum(H * H) + np.sum(B * B))
+
+
+def _newton(prob, x, z: _State, tab, tol: float, max_iterations: int, armijo: float = 0.2,
+            backtrack: float = 0.5, n_trials: int = 6):
+    """Newton's method with an Armijo line search on the residual (as in solve_bvp; Kierzenka &
+    Shampine 2001, Sec. 4): a step ``lambda`` is accepted when the sum of squares drops by the factor
+    1 - 2 armijo lambda; after ``n_trials`` halvings the smallest step is taken.  Converged when the
+    scaled max-norm of the correction is below ``tol`` (the last correction is applied)."""
+    with np.errstate(all="ignore"):
+        G, H, B, F = _residual(prob, x, z, tab)
+    if not (np.all(np.isfinite(F)) and z.finite()):
+        return _NewtonOutcome(Status.NOT_FINITE, z, None, 0)
+    cost = _cost(G, H, B)
+    for it in range(1, max_iterations + 1):
+        try:
+            with np.errstate(all="ignore"):
+                lin = _Linearisation(prob, x, z, tab, F)
+                dz = lin.correction(G, H, B)
+        except (RuntimeError, np.linalg.LinAlgError):
+            return _NewtonOutcome(Status.SINGULAR, z, F, it)
+        if not dz.finite():
+            return _NewtonOutcome(Status.SINGULAR, z, F, it)
+        converged = _norm(dz, z) <= tol
+        lam = 1.0
+        for trial_no in range(n_trials + 1):
+            trial = z.axpy(lam, dz)
+            with np.errstate(all="ignore"):
+                Gt, Ht, Bt, Ft = _residual(prob, x, trial, tab)
+            ok = bool(np.all(np.isfinite(Ft)) and trial.finite())
+            cost_t = _cost(Gt, Ht, Bt) if ok else np.inf
+            if converged or cost_t <= (1.0 - 2.0 * armijo * lam) * cost or (ok and trial_no == n_trials):
+                break
+            lam *= backtrack
+        if not ok:
+            return _NewtonOutcome(Status.NOT_FINITE, z, F, it)
+        z, G, H, B, F, cost = trial, Gt, Ht, Bt, Ft, cost_t
+        if converged:
+            return _NewtonOutcome(Status.SUCCESS, z, F, it)
+    return _NewtonOutcome(Status.MAX_ITERATIONS, z, F, max_iterations)
+
+
+# -- 4. error estimate ----------------------------------------------------------------------------
+def _halve(x):
+    mid = 0.5 * (x[:-1] + x[1:])
+    out = np.empty(2 * x.size - 1)
+    out[0::2] = x
+    out[1::2] = mid
+    return out
+
+
+def _state_from_function(guess, x, tab, n) -> tuple[np.ndarray, np.ndarray]:
+    """Mesh values (N+1, n) and stage values (N, s, n) of a callable ``guess(x) -> (n, m)``."""
+    xs, _ = _stage_points(x, tab)
+    y = np.asarray(guess(x), float).T
+    Y = np.asarray(guess(xs.ravel()), float).T.reshape(xs.shape[0], xs.shape[1], n)
+    return y, Y
+
+
+def _interval_errors(coarse: CollocationPolynomial, x_fine, z_fine: _State, tab):
+    """Estimated error of the coarse solution per coarse interval, shape (N,): max over the fine Gauss
+    points in it (two fine intervals per coarse one) of |u_coarse - u_fine| / (1 + |u_fine|)."""
+    xs, _ = _stage_points(x_fine, tab)
+    u_c = coarse(xs.ravel()).T.reshape(z_fine.Y.shape)
+    e = np.max(np.abs(u_c - z_fine.Y) / (1.0 + np.abs(z_fine.Y)), axis=(1, 2))   # per fine interval
+    return np.maximum(e[0::2], e[1::2])
+
+
+# -- 5. mesh refinement ---------------------------------------------------------------------------
+def refine_mesh(x, err, tol, order, safety: float = 0.2, max_split: int = 8):
+    """Split each interval so that its error ``err_i`` (scaling as h^order) falls below ``safety*tol``:
+    interval i becomes ``ceil((err_i / (safety tol))^(1/order))`` equal parts (at most ``max_split``).
+    Pairs of neighbouring intervals with errors far below the target are merged (equidistribution both
+    ways).  Returns the new mesh, shape (N'+1,)."""
+    ratio = np.maximum(err, 1e-300) / (safety * tol)
+    parts = np.clip(np.ceil(ratio ** (1.0 / order)), 1, max_split).astype(int)
+    # merge two neighbours when doubling both would still be 50x under the target
+    merge = np.zeros(x.size, bool)
+    small = ratio * 2.0**order < 0.02
+    pair = small[:-1] & small[1:] & (parts[:-1] == 1) & (parts[1:] == 1)
+    i = 0
+    while i < pair.size:
+        if pair[i]:
+            merge[i + 1] = True
+            i += 2
+        else:
+            i += 1
+    pieces = [x[:1]]
+    for j in range(x.size - 1):
+        a, b = x[j], x[j + 1]
+        pieces.append(a + (b - a) * np.arange(1, parts[j] + 1) / parts[j])
+    new = np.concatenate(pieces)
+    # drop merged interior nodes (node j+1 is shared by intervals j and j+1)
+    keep = np.ones(new.size, bool)
+    node_index = np.concatenate([[0], np.cumsum(parts)])
+    keep[node_index[merge]] = False
+    return new[keep]
+
+
+# -- the public entry point -----------------------------------------------------------------------
+def solve_collocation(fun, bc, x, y, p=None, *, fun_jac=None, bc_jac=None, tol: float = 1e-8,
+                      max_nodes: int = 20000, stages: int = 5, max_iterations: int = 30,
+                      max_refinements: int = 12, newton_tol: float | None = None) -> CollocationResult:
+    """Solve a two-point BVP by Gauss-Legendre collocation with error control (see the module docstring).
+
+    Parameters
+    ----------
+    fun : ``fun(x, y, p) -> f`` (or ``fun(x, y)`` when ``p`` is None); ``x`` shape (m,), ``y`` shape
+        (n, m), ``f`` shape (n, m).
+    bc : ``bc(ya, yb, p) -> r``, shape (n + k,).
+    x : initial mesh, shape (m,), strictly increasing, m >= 2.
+    y : initial guess: values at ``x``, shape (n, m) (interpolated linearly to the Gauss points), or a
+        callable ``y(x) -> (n, len(x))`` evaluated at mesh and Gauss points.
+    p : initial parameters, shape (k,), or None.
+    fun_jac : ``fun_jac(x, y, p) -> (df_dy (n, n, m), df_dp (n, k, m))`` (just df_dy when p is None);
+        forward differences if None.
+    bc_jac : ``bc_jac(ya, yb, p) -> (dbc_dya (n+k, n), dbc_dyb (n+k, n), dbc_dp (n+k, k))``.
+    tol : target for the estimated error, scaled componentwise by 1 + |y| (and 1 + |p|).
+    max_nodes : budget of mesh nodes; exceeded -> Status.MAX_NODES.
+    stages : Gauss points per interval (order 2 stages at mesh points, stages + 1 in between).
+    max_iterations : Newton iterations per mesh.
+    max_refinements : number of mesh adaptations before giving up (Status.MAX_NODES).
+    newton_tol : Newton stops when the scaled correction is below this (default tol / 100).
+    """
+    x = np.asarray(x, float)
+    if x.ndim != 1 or x.size < 2 or not np.all(np.diff(x) > 0):
+        raise ValueError(f"x must be a strictly increasing 1-D array with >= 2 points, got shape {x.shape}")
+    p = np.zeros(0) if p is None else np.atleast_1d(np.asarray(p, float))
+    k = p.size
+    tab = GaussLegendre(stages)
+    if callable(y):
+        guess = y
+        n = np.asarray(guess(x[:1]), float).shape[0]
+    else:
+        y_arr = np.asarray(y, float)
+        if y_arr.ndim != 2 or y_arr.shape[1] != x.size:
+            raise ValueError(f"y must have shape (n, {x.size}), got {y_arr.shape}")
+        n = y_arr.shape[0]
+
+        def guess(xx, _x=x, _y=y_arr):
+            return np.array([np.interp(xx, _x, row) for row in _y])
+
+    prob = _Problem(fun, bc, fun_jac, bc_jac, n, k)
+    r0 = prob.bcv(np.asarray(guess(x[:1]), float)[:, 0], np.asarray(guess(x[-1:]), float)[:, 0], p)
+    if r0.shape != (n + k,):
+        raise ValueError(f"bc must return shape ({n + k},) = (n + k,), got {r0.shape}")
+    newton_tol = 1e-2 * tol if newton_tol is None else newton_tol
+
+    iterations = 0
+    best = None
+    for refinement in range(1, max_refinements + 1):
+        if 2 * x.size - 1 > max_nodes:
+            return _failure(Status.MAX_NODES, best, x, n, p, iterations, refinement - 1,
+                            f"the next mesh needs {2 * x.size - 1} nodes > max_nodes = {max_nodes}")
+        yv, Yv = _state_from_function(guess, x, tab, n)
+        out = _newton(prob, x, _State(yv, Yv, p), tab, newton_tol, max_iterations)
+        iterations += out.iterations
+        if out.status is not Status.SUCCESS:
+            return _failure(out.status, best or _last(out, x, tab), x, n, p, iterations, refinement,
+                            f"Newton failed on a mesh of {x.size} nodes")
+        coarse = CollocationPolynomial(x, out.z.y.T, out.F, tab)
+        x2 = _halve(x)
+        y2, Y2 = _state_from_function(coarse, x2, tab, n)
+        out2 = _newton(prob, x2, _State(y2, Y2, out.z.p), tab, newton_tol, max_iterations)
+        iterations += out2.iterations
+        if out2.status is not Status.SUCCESS:
+            return _failure(out2.status, best, x, n, p, iterations, refinement,
+                            f"Newton failed on the halved mesh of {x2.size} nodes")
+        fine = CollocationPolynomial(x2, out2.z.y.T, out2.F, tab)
+        err = _interval_errors(coarse, x2, out2.z, tab)
+        err_p = float(np.max(np.abs(out.z.p - out2.z.p) / (1.0 + np.abs(out2.z.p)), initial=0.0))
+        estimate = max(float(err.max()), err_p)
+        best = CollocationResult(Status.SUCCESS, fine, x2, out2.z.y.T, out2.z.p, estimate, iterations,
+                                 refinement)
+        if estimate <= tol:
+            return best
+        # parameters too inaccurate although every interval meets tol: tighten the interval target
+        target = tol if err.max() > tol else tol * float(err.max()) / err_p
+        x = refine_mesh(x, err, target, tab.stage_order)
+        guess = fine
+        p = out2.z.p
+    return dataclasses.replace(best, status=Status.MAX_NODES,
+                               note=f"error estimate {best.error_estimate:.3g} > tol after "
+                                    f"{max_refinements} meshes")
+
+
+def _last(out: _NewtonOutcome, x, tab) -> CollocationResult | None:
+    """The last (unconverged) Newton iterate as a result, when it is finite."""
+    if out.F is None or not (out.z.finite() and np.all(np.isfinite(out.F))):
+        return None
+    return CollocationResult(out.status, CollocationPolynomial(x, out.z.y.T, out.F, tab), x, out.z.y.T,
+                             out.z.p, float("inf"), out.iterations, 1)
+
+
+def _failure(status, best, x, n, p, iterations, refinements, note):
+    if best is not None:
+        return dataclasses.replace(best, status=status, iterations=iterations, refinements=refinements,
+                                   note=note)
+    return CollocationResult(status, None, x, np.full((n, x.size), np.nan), p, float("inf"), iterations,
+                             refinements, note)

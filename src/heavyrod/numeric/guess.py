@@ -1,0 +1,124 @@
+"""Initial guesses for the collocation solver: from any solution, or a cubic Hermite curve.
+
+An initial guess is a :class:`Guess`: a callable ``state(s) -> y`` of shape (n, m) in the layout of
+:mod:`heavyrod.numeric.formulation`, plus the parameters ``p`` (C, and Tw for the rotation condition).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..geometry import twist_rate_geometric
+from ..problem import Branch, RodProblem
+from ..solution import RodSolution, sample_grid
+from .formulation import RodSystem
+
+__all__ = ["Guess", "guess_from_solution", "hermite_guess", "fit_C"]
+
+_J = np.array([0.0, 1.0, 0.0])
+
+
+@dataclass(frozen=True)
+class Guess:
+    """state(s) -> y, shape (n, m); p the parameter vector, shape (k,)."""
+
+    state: Callable[[np.ndarray], np.ndarray]
+    p: np.ndarray
+
+
+def _phi_table(problem: RodProblem, s, t, dt, Tw):
+    """phi(s) of Eq. (B8) by the trapezoidal rule on the grid ``s`` (shape (m,))."""
+    rate = 2.0 * np.pi * Tw + twist_rate_geometric(t, dt)
+    return np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(s))])
+
+
+def _twist_from_shape(problem: RodProblem, s, t, dt) -> float:
+    """Tw from the rotation condition Eq. (5) on a given shape (trapezoidal rule)."""
+    geometric = _phi_table(problem, s, t, dt, 0.0)[-1]
+    return (problem.twist.phi1 - geometric) / (2.0 * np.pi)
+
+
+def _assemble(problem: RodProblem, s, R, t, dt, C, Tw) -> Guess:
+    """Tabulated shape on the grid ``s`` -> :class:`Guess` (linear interpolation of the table)."""
+    system = RodSystem(problem)
+    rows = [R, t, problem.epsilon * dt]
+    if system.rotation:
+        rows.append(_phi_table(problem, s, t, dt, Tw)[None, :])
+    table = np.concatenate(rows)
+    p = np.concatenate([C, [Tw]]) if system.rotation else np.asarray(C, float)
+
+    def state(x, _s=s, _table=table):
+        return np.array([np.interp(x, _s, row) for row in _table])
+
+    return Guess(state, p)
+
+
+def guess_from_solution(problem: RodProblem, solution: RodSolution) -> Guess:
+    """Guess from any :class:`RodSolution` (an asymptotic composite, or a numerical solution at another
+    epsilon): R, R', R'' on a grid graded into the layers of ``problem``; C and Tw taken over."""
+    eps = min(problem.epsilon, solution.problem.epsilon)
+    s = sample_grid(eps, n=801, n_layer=200)
+    R, t, dt = (np.asarray(solution.derivative(s, nu), float) for nu in (0, 1, 2))
+    Tw = float(solution.total_twist)
+    if problem.given_total_twist is not None:
+        Tw = problem.given_total_twist
+    return _assemble(problem, s, R, t, dt, np.asarray(solution.C, float), Tw)
+
+
+def fit_C(problem: RodProblem, s, t, dt, ddt, Tw: float) -> np.ndarray:
+    """Least-squares C of Eq. (13) on a given shape: the residual is linear in C,
+    (I - t t^T) C + s t_y t - s j + eps^2 (tau t x t' - t'' - t |t'|^2)."""
+    eps2 = problem.epsilon**2
+    tau = 2.0 * np.pi * problem.kappa * Tw
+    rest = (s * t[1]) * t - s * _J[:, None] + eps2 * (tau * np.cross(t, dt, axis=0) - ddt
+                                                     - t * np.sum(dt * dt, axis=0))
+    Amat = np.eye(3)[None] - np.einsum("am,bm->mab", t, t)
+    C, *_ = np.linalg.lstsq(Amat.reshape(-1, 3), -rest.T.reshape(-1), rcond=None)
+    return C
+
+
+def hermite_guess(problem: RodProblem) -> Guess:
+    """Cubic Hermite curve through the clamps (positions and tangents), plus a sag bump
+    ``-/+ delta 16 s^2 (1 - s)^2 j`` (tensile/compressive branch) sized so that its length is 1.
+
+    R is the curve itself, R' and R'' its unit tangent and curvature vector; C from :func:`fit_C`,
+    Tw from the rotation condition (or given).  Meant for epsilon = O(0.1..1), as the start of a
+    continuation in epsilon.
+    """
+    A0, A1, B0, B1 = problem.A0, problem.A1, problem.B0, problem.B1
+    sign = -1.0 if problem.branch is Branch.TENSILE else 1.0
+    s = np.linspace(0.0, 1.0, 2001)
+
+    def curve(delta, nu):
+        h = [(2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2),
+             (6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s),
+             (12 * s - 6, 6 * s - 4, -12 * s + 6, 6 * s - 2),
+             (12 + 0 * s, 6 + 0 * s, -12 + 0 * s, 6 + 0 * s)][nu]
+        bump = [s**2 * (1 - s) ** 2, 2 * s * (1 - s) * (1 - 2 * s), 2 - 12 * s + 12 * s**2, 24 * s - 12][nu]
+        return (np.outer(A0, h[0]) + np.outer(B0, h[1]) + np.outer(A1, h[2]) + np.outer(B1, h[3])
+                + sign * delta * 16.0 * np.outer(_J, bump))
+
+    def excess_length(delta):
+        d = np.linalg.norm(curve(delta, 1), axis=0)
+        return float(np.sum(0.5 * (d[1:] + d[:-1]) * np.diff(s))) - 1.0
+
+    delta = 0.0
+    if excess_length(0.0) < 0.0:
+        hi = 0.5
+        while excess_length(hi) < 0.0:
+            hi *= 2.0
+        delta = brentq(excess_length, 0.0, hi, xtol=1e-6)
+    P, dP, ddP, dddP = (curve(delta, nu) for nu in range(4))
+    speed = np.linalg.norm(dP, axis=0)
+    t = dP / speed
+    # curvature vector dt/ds of the unit tangent, with ds = speed dparameter
+    dt = (ddP - t * np.sum(t * ddP, axis=0)) / speed**2
+    ddt = np.gradient(dt, s, axis=1) / speed
+    Tw = problem.given_total_twist
+    if Tw is None:
+        Tw = _twist_from_shape(problem, s, t, dt)
+    C = fit_C(problem, s, t, dt, ddt, Tw)
+    return _assemble(problem, s, P, t, dt, C, Tw)

@@ -1,0 +1,58 @@
+"""The numerical solution object: the collocation polynomial seen through the shared interface."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..problem import RodProblem
+from ..solution import Diagnostics, RodSolution, Status
+from .collocation import CollocationResult
+from .formulation import RodSystem
+
+__all__ = ["NumericSolution"]
+
+
+class NumericSolution(RodSolution):
+    """Solution of Eq. (13) by collocation (:func:`heavyrod.numeric.solve`).
+
+    Attributes beyond :class:`~heavyrod.solution.RodSolution`: ``result`` (the
+    :class:`~heavyrod.numeric.collocation.CollocationResult`), ``mesh`` (its final mesh, shape
+    (N+1,)), :meth:`state` (the raw first-order state) and :meth:`phi` (the Euler angle phi, rotation
+    condition only).
+    """
+
+    method = "numeric"
+
+    def __init__(self, problem: RodProblem, result: CollocationResult, status: Status,
+                 diagnostics: Diagnostics):
+        self.problem = problem
+        self.result = result
+        self.system = RodSystem(problem)
+        C, Tw = self.system.unpack(result.p)
+        self.C = np.array(C, float)
+        self.total_twist = float(Tw)
+        self.status = status
+        self.diagnostics = diagnostics
+
+    @property
+    def mesh(self) -> np.ndarray:
+        return self.result.x
+
+    def state(self, s, nu: int = 0) -> np.ndarray:
+        """The first-order state (R, t, w[, phi]) or its derivative, shape (n, m)."""
+        if self.result.sol is None:
+            raise ValueError("this failed solve produced no solution to evaluate; see status")
+        return self.result.sol(s, nu)
+
+    def derivative(self, s, nu: int = 0) -> np.ndarray:
+        scalar = np.ndim(s) == 0
+        s = np.atleast_1d(np.asarray(s, float))
+        y = self.state(s, 0)
+        dy = self.state(s, 1) if nu == 3 else None
+        out = self.system.derivatives(y, dy, nu)
+        return out[:, 0] if scalar else out
+
+    def phi(self, s) -> np.ndarray:
+        """Euler angle phi(s) carried by the solver (Eq. B8), shape (m,); rotation condition only."""
+        if not self.system.rotation:
+            raise ValueError("phi is a state of the solver only for the specified-rotation condition")
+        return self.state(np.atleast_1d(np.asarray(s, float)))[9]

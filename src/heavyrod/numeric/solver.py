@@ -1,0 +1,177 @@
+"""The full nonlinear BVP of Eq. (13): :func:`solve`.
+
+Pipeline: an initial guess (the asymptotic composite when :mod:`heavyrod.asymptotic` provides one,
+else a cubic Hermite curve at epsilon = 0.3 and continuation in epsilon), a mesh graded into the clamp
+layers, Gauss-Legendre collocation with error control (:mod:`.collocation`), then the independent
+a-posteriori checks (:func:`heavyrod.solution.check_solution`).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+
+import numpy as np
+
+from ..errors import ConvergenceError, InputError
+from ..problem import RodProblem
+from ..solution import Diagnostics, RodSolution, Status, check_solution
+from .collocation import solve_collocation
+from .continuation import continue_in_epsilon
+from .formulation import RodSystem
+from .guess import Guess, guess_from_solution, hermite_guess
+from .mesh import graded_mesh
+from .solution import NumericSolution
+
+__all__ = ["solve", "CONTINUATION_START"]
+
+CONTINUATION_START = 0.3       # epsilon where the Hermite guess starts the continuation
+_CONTINUATION_TOL = 1e-5       # accuracy of the intermediate continuation steps
+_CHECK_FACTOR = 1e3            # a check this many times the tolerance is a failure (CHECK_FAILED)
+
+
+def solve(problem: RodProblem, *, tol: float = 1e-8, max_nodes: int = 20000,
+          initial_guess: RodSolution | str | None = None, throw: bool = False, stages: int = 5,
+          max_iterations: int = 30) -> NumericSolution:
+    """Solve Eq. (13) for ``problem`` by collocation (state layout: :mod:`.formulation`).
+
+    Parameters
+    ----------
+    tol : target for the estimated error of the state (R, R', eps R'') and of C, Tw (absolute, scaled
+        by 1 + |value|).
+    max_nodes : mesh-node budget; exceeded -> Status.MAX_NODES.
+    initial_guess : None (the asymptotic composite if available and successful, else continuation),
+        any :class:`~heavyrod.solution.RodSolution` (e.g. a solution at a nearby epsilon or geometry),
+        or ``"continuation"`` (Hermite curve at epsilon = 0.3, continuation in epsilon).
+    throw : raise :class:`~heavyrod.errors.ConvergenceError` instead of returning a failed solution.
+    stages : Gauss points per mesh interval (order 2 stages at the mesh points).
+    max_iterations : Newton iterations per mesh.
+
+    Returns a :class:`NumericSolution`; check ``status`` (never NaN when it is SUCCESS).
+    """
+    start = time.perf_counter()
+    if not isinstance(problem, RodProblem):
+        raise InputError("problem", problem, "a heavyrod.RodProblem")
+    _validate(tol, max_nodes, stages, max_iterations, initial_guess)
+    options = dict(tol=tol, max_nodes=max_nodes, stages=stages, max_iterations=max_iterations)
+    notes: list[str] = []
+
+    guess = None
+    if isinstance(initial_guess, RodSolution):
+        guess = guess_from_solution(problem, initial_guess)
+        notes.append(f"initial guess: {initial_guess.method} solution")
+    elif initial_guess is None:
+        guess = _asymptotic_guess(problem, notes)
+
+    result = None
+    if guess is not None:
+        result = _collocate(problem, guess, **options)
+        if not result.success:
+            notes.append(f"solve from the initial guess failed ({result.status.name}); trying continuation")
+    if result is None or not result.success:
+        result = _continuation(problem, notes, **options)
+    return _finish(problem, result, notes, start, tol, throw)
+
+
+# -- helpers ---------------------------------------------------------------------------------------
+def _validate(tol, max_nodes, stages, max_iterations, initial_guess):
+    if not (isinstance(tol, (int, float)) and math.isfinite(tol) and 0 < tol < 1):
+        raise InputError("tol", tol, "a number in (0, 1)")
+    if not (isinstance(max_nodes, (int, np.integer)) and max_nodes >= 3):
+        raise InputError("max_nodes", max_nodes, "an integer >= 3")
+    if not (isinstance(stages, (int, np.integer)) and 1 <= stages <= 10):
+        raise InputError("stages", stages, "an integer in [1, 10]")
+    if not (isinstance(max_iterations, (int, np.integer)) and max_iterations >= 1):
+        raise InputError("max_iterations", max_iterations, "an integer >= 1")
+    if not (initial_guess is None or isinstance(initial_guess, RodSolution) or initial_guess == "continuation"):
+        raise InputError("initial_guess", initial_guess, "None, a RodSolution or 'continuation'")
+
+
+def _asymptotic_guess(problem: RodProblem, notes: list[str]) -> Guess | None:
+    """The asymptotic composite as a guess, when heavyrod.asymptotic exists and succeeds."""
+    try:
+        from ..asymptotic import solve as asymptotic_solve
+    except ImportError:
+        return None
+    try:
+        composite = asymptotic_solve(problem)
+    except Exception as exc:  # a failing optional guess must not break the numerical solve
+        notes.append(f"asymptotic initial guess unavailable ({type(exc).__name__}: {exc})")
+        return None
+    if not composite.success:
+        notes.append(f"asymptotic initial guess unavailable ({composite.status.name})")
+        return None
+    notes.append("initial guess: asymptotic composite")
+    return guess_from_solution(problem, composite)
+
+
+def _collocate(problem: RodProblem, guess: Guess, *, tol, max_nodes, stages, max_iterations):
+    system = RodSystem(problem)
+    x = graded_mesh(problem.epsilon, guess.p[:3])
+    return solve_collocation(system.fun, system.bc, x, guess.state, guess.p, fun_jac=system.fun_jac,
+                             bc_jac=system.bc_jac, tol=tol, max_nodes=max_nodes, stages=stages,
+                             max_iterations=max_iterations)
+
+
+def _continuation(problem: RodProblem, notes: list[str], **options):
+    """Hermite guess at max(eps, 0.3), continuation down to eps (intermediate steps at a loose tol).
+    Returns the CollocationResult at eps, or the last one reached with Status.CONTINUATION_FAILED."""
+    eps_target = problem.epsilon
+    eps0 = max(eps_target, CONTINUATION_START)
+    loose = dict(options, tol=max(options["tol"], _CONTINUATION_TOL))
+    first_problem = dataclasses.replace(problem, epsilon=eps0)
+    first = _collocate(first_problem, hermite_guess(first_problem), **(options if eps0 == eps_target else loose))
+    if not first.success:
+        notes.append(f"continuation: the start at epsilon = {eps0:g} failed ({first.status.name})")
+        return first
+    if eps0 == eps_target:
+        notes.append("initial guess: cubic Hermite curve")
+        return first
+
+    def step(eps, previous):
+        prob = dataclasses.replace(problem, epsilon=eps)
+        prev = NumericSolution(dataclasses.replace(problem, epsilon=previous[0]), previous[1], Status.SUCCESS, None)
+        res = _collocate(prob, guess_from_solution(prob, prev), **(options if eps == eps_target else loose))
+        return res.success, (eps, res), res.iterations
+
+    outcome = continue_in_epsilon(step, (eps0, first), eps0, eps_target)
+    path = ", ".join(f"{e:.3g}" for e in outcome.path)
+    notes.append(f"continuation in epsilon: {path} ({outcome.iterations} Newton iterations)")
+    eps_reached, result = outcome.solution
+    if outcome.status is not Status.SUCCESS:
+        notes.append(f"continuation stalled at epsilon = {eps_reached:g}")
+        return dataclasses.replace(result, status=Status.CONTINUATION_FAILED)
+    return result
+
+
+def _finish(problem, result, notes, start, tol, throw) -> NumericSolution:
+    status = result.status
+    if result.note:
+        notes.append(result.note)
+    if result.sol is not None and result.success and result.x.size and _finite(result):
+        elapsed = time.perf_counter() - start
+        provisional = NumericSolution(problem, result, status, None)
+        checks = check_solution(provisional)
+        if not math.isfinite(checks.max) or checks.max > _CHECK_FACTOR * max(tol, 1e-10) * _check_scale(problem):
+            status = Status.CHECK_FAILED
+            notes.append(f"a-posteriori check failed: {checks}")
+    else:
+        elapsed = time.perf_counter() - start
+        checks = None
+        if status is Status.SUCCESS:
+            status = Status.NOT_FINITE
+    diagnostics = Diagnostics(checks=checks, error_estimate=result.error_estimate, iterations=result.iterations,
+                              n_nodes=result.n_nodes, solve_seconds=elapsed, notes=tuple(notes))
+    solution = NumericSolution(problem, result, status, diagnostics)
+    if throw and status is not Status.SUCCESS:
+        raise ConvergenceError(f"{status.value} ({'; '.join(notes)})", solution)
+    return solution
+
+
+def _finite(result) -> bool:
+    return bool(np.all(np.isfinite(result.y)) and np.all(np.isfinite(result.p)))
+
+
+def _check_scale(problem: RodProblem) -> float:
+    """The Eq. (13) residual is a derivative-level quantity: allow for 1/eps from the layers."""
+    return 1.0 / problem.epsilon
