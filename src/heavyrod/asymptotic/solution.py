@@ -1,0 +1,305 @@
+"""The matched asymptotic solution of Section 3 as a :class:`~heavyrod.solution.RodSolution`.
+
+:func:`solve` builds C0 (Eq. 44_1), the two clamp layers (Eqs. 34-39, with the corrected roots of
+Eqs. 35/39), C1 and R1 (Eqs. 43_2, 44_2, 19) in closed form -- tens of microseconds -- and returns an
+:class:`AsymptoticSolution` whose ``derivative(s, nu)`` is the uniformly valid composite
+(:mod:`heavyrod.asymptotic.composite`).  Diagnostics and the twist quadrature are computed lazily.
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from functools import cached_property
+
+import numpy as np
+
+from ..errors import HeavyrodError, ValidityWarning
+from ..geometry import twist_rate_geometric
+from ..problem import Branch, RodProblem
+from ..solution import Checks, Diagnostics, RodSolution, Status, check_solution, layer_quadrature
+from .composite import common_bottom, common_top, composite
+from .inner import ClampLayer, LayerError, cross3, layer_twist
+from .matching import first_order_outer
+from .outer import CatenaryError, OuterExpansion, catenary_constant
+
+__all__ = ["AsymptoticSolution", "solve", "EPSILON_WARN", "LAYER_WIDTH_WARN", "VERTICAL_WARN"]
+
+EPSILON_WARN = 0.1          # epsilon above this is "not small"
+LAYER_WIDTH_WARN = 0.2      # layer width epsilon/sqrt(tension at the clamp) above this: layers overlap
+VERTICAL_WARN = 1e-3        # 1 - |t.j| below this somewhere in a layer: theta near pi/2 (Eq. 5 singular)
+
+_J = np.array([0.0, 1.0, 0.0])
+
+
+def _max_vertical(a: np.ndarray, b: np.ndarray) -> float:
+    """max |t.j| while t turns in a plane from a to b along the shorter arc (a layer's tangent path)."""
+    best = max(abs(a[1]), abs(b[1]))
+    n = cross3(a, b)
+    norm = float(np.linalg.norm(n))
+    if norm <= 1e-12:
+        return best
+    n = n / norm
+    g = _J - n[1] * n                      # direction of j projected on the plane: extremal t.j
+    g_norm = float(np.linalg.norm(g))
+    if g_norm <= 1e-15:
+        return best
+    for sgn in (1.0, -1.0):
+        gg = sgn * g / g_norm
+        if cross3(a, gg) @ n >= 0.0 and cross3(gg, b) @ n >= 0.0:
+            best = max(best, abs(gg[1]))
+    return best
+
+
+def _layer_constant(layer: str, name: str, doc: str) -> property:
+    """A read-only property exposing ``getattr(self.<layer>, name)`` under its paper name."""
+    def get(self):
+        self._need_composite()
+        return getattr(getattr(self, layer), name)
+    return property(get, doc=doc)
+
+
+class AsymptoticSolution(RodSolution):
+    """Leading-order inner, two-term outer, uniformly valid composite (Section 3).
+
+    ``derivative(s, nu)`` is the composite (:mod:`~heavyrod.asymptotic.composite`).  Every term is
+    exposed: :meth:`R0`, :meth:`R1`, :meth:`outer` (two-term), :meth:`R_hat0`, :meth:`R_check0` (layer
+    variables), :meth:`inner_bottom`, :meth:`inner_top` (in s), the common parts, and the constants
+    C0, C1, X0, X1, N, e_rho, e_eta, r0, rho_inf, h0 (s = 0), P, e_sigma, e_gamma, r1, sigma_inf, h1
+    (s = 1).  When ``status`` is ``NO_SOLUTION`` (``reason`` says why) and C0 exists, ``derivative``
+    falls back to the one-term outer R0 so that plots and reports can still be made; otherwise it
+    raises :class:`~heavyrod.errors.HeavyrodError`.
+    """
+
+    method = "asymptotic"
+
+    def __init__(self, problem: RodProblem, outer: OuterExpansion | None, bottom: ClampLayer | None,
+                 top: ClampLayer | None, C0: np.ndarray | None, status: Status, reason: str = "",
+                 notes: tuple[str, ...] = ()):
+        self.problem = problem
+        self.outer_expansion = outer
+        self.bottom = bottom
+        self.top = top
+        self._C0 = C0
+        self.status = status
+        self.reason = reason
+        self._notes = notes
+
+    # -- constants ----------------------------------------------------------------------------------
+    @property
+    def epsilon(self) -> float:
+        return self.problem.epsilon
+
+    @property
+    def C0(self) -> np.ndarray:
+        """O(1) constant vector (Eq. 44_1), shape (3,)."""
+        self._need_C0()
+        return self._C0
+
+    @property
+    def C1(self) -> np.ndarray:
+        """O(epsilon) constant vector (Eqs. 43_2, 44_2), shape (3,)."""
+        return self._need_composite().C1
+
+    @property
+    def C(self) -> np.ndarray:
+        """C0 + epsilon C1 (the one-term C0 when only C0 exists), shape (3,)."""
+        if self.outer_expansion is None:
+            return self.C0
+        return self.C0 + self.epsilon * self.C1
+
+    @property
+    def X0(self) -> np.ndarray:
+        """(X0, Y0, Z0) of Eq. (16) (corrected z0, docs/corrections.md): R0(0) = A0."""
+        return self.problem.A0
+
+    @property
+    def X1(self) -> np.ndarray:
+        """(X1, Y1, Z1) of Eq. (19), the paper's convention (indefinite I1, I2, I3)."""
+        return self._need_composite().X1
+
+    @property
+    def alpha(self) -> float:
+        """c_x/|c_x| (Eq. 16)."""
+        return -1.0 if self.C0[0] < 0 else 1.0
+
+    # Paper names of the layer constants (Eqs. 25, 35 at s = 0; Eqs. 38, 39 at s = 1).
+    N = _layer_constant("bottom", "N", "N = alpha C0/|C0| (Eq. 25), the outer tangent at s = 0.")
+    e_rho = _layer_constant("bottom", "e_rho", "e_rho = e_eta x N (Eq. 25).")
+    e_eta = _layer_constant("bottom", "e_eta", "e_eta = B0 x N/|B0 x N| (Eq. 25).")
+    r0 = _layer_constant("bottom", "r0", "r0 of the corrected Eq. (35).")
+    rho_inf = _layer_constant("bottom", "rho_inf", "rho_inf of Eq. (35).")
+    h0 = _layer_constant("bottom", "h0", "h0 of Eq. (35).")
+    P = _layer_constant("top", "N", "P = alpha (j - C0)/|j - C0| (Eq. 38), minus the outer tangent at s = 1.")
+    e_sigma = _layer_constant("top", "e_rho", "e_sigma = e_gamma x P (Eq. 38).")
+    e_gamma = _layer_constant("top", "e_eta", "e_gamma = -B1 x P/|B1 x P| (Eq. 38).")
+    r1 = _layer_constant("top", "r0", "r1 of the corrected Eq. (39).")
+    sigma_inf = _layer_constant("top", "rho_inf", "sigma_inf of Eq. (39).")
+    h1 = _layer_constant("top", "h0", "h1 of Eq. (39).")
+
+    def _need_C0(self):
+        if self._C0 is None:
+            raise HeavyrodError(f"no asymptotic solution: {self.reason}")
+
+    def _need_composite(self) -> OuterExpansion:
+        if self.outer_expansion is None:
+            raise HeavyrodError(f"no asymptotic solution: {self.reason}")
+        return self.outer_expansion
+
+    # -- terms ----------------------------------------------------------------------------------------
+    def R0(self, s, nu: int = 0) -> np.ndarray:
+        """d^nu R0/ds^nu, the outer catenary (Eq. 16), shape (3, m)."""
+        self._need_C0()
+        outer = self.outer_expansion or OuterExpansion(self.problem.A0, self._C0, np.zeros(3), np.zeros(3))
+        return outer.R0(s, nu)
+
+    def R1(self, s, nu: int = 0) -> np.ndarray:
+        """d^nu R1/ds^nu (Eqs. 18, 19), shape (3, m)."""
+        return self._need_composite().R1(s, nu)
+
+    def outer(self, s, nu: int = 0) -> np.ndarray:
+        """Two-term outer solution R0 + eps R1 and its derivatives, shape (3, m)."""
+        return self._need_composite().two_term(s, self.epsilon, nu)
+
+    def R_hat0(self, xi, nu: int = 0) -> np.ndarray:
+        """d^nu R_hat0/dxi^nu, the s = 0 layer (Eq. 34), shape (3, m)."""
+        self._need_composite()
+        return self.bottom.position(xi, nu)
+
+    def R_check0(self, zeta, nu: int = 0) -> np.ndarray:
+        """d^nu R_check0/dzeta^nu, the s = 1 layer (Eq. 37), shape (3, m)."""
+        self._need_composite()
+        return self.top.position(zeta, nu)
+
+    def inner_bottom(self, s, nu: int = 0) -> np.ndarray:
+        """One-term inner solution at s = 0 in the s coordinate, A0 + eps R_hat0(s/eps) (Eq. 20)."""
+        s = np.atleast_1d(np.asarray(s, float))
+        out = self.epsilon ** (1 - nu) * self.R_hat0(s / self.epsilon, nu)
+        return out + self.problem.A0[:, None] if nu == 0 else out
+
+    def inner_top(self, s, nu: int = 0) -> np.ndarray:
+        """One-term inner solution at s = 1 in the s coordinate, A1 + eps R_check0((1-s)/eps) (Eq. 36)."""
+        s = np.atleast_1d(np.asarray(s, float))
+        out = (-1) ** nu * self.epsilon ** (1 - nu) * self.R_check0((1.0 - s) / self.epsilon, nu)
+        return out + self.problem.A1[:, None] if nu == 0 else out
+
+    def common_bottom(self, s, nu: int = 0) -> np.ndarray:
+        """Common part of the outer and the s = 0 inner expansion, A0 + s N + eps R1(0)."""
+        return common_bottom(self._need_composite(), self.bottom, self.epsilon, s, nu)
+
+    def common_top(self, s, nu: int = 0) -> np.ndarray:
+        """Common part of the outer and the s = 1 inner expansion, A1 + (1 - s) P + eps R1(1)."""
+        return common_top(self._need_composite(), self.top, self.problem.A1, self.epsilon, s, nu)
+
+    def derivative(self, s, nu: int = 0) -> np.ndarray:
+        """d^nu R_c/ds^nu of the composite, shape (3, m) for array s or (3,) for scalar s; nu = 0..3."""
+        scalar = np.ndim(s) == 0
+        if self.outer_expansion is None:
+            out = self.R0(s, nu)
+        else:
+            out = composite(self.outer_expansion, self.bottom, self.top, self.epsilon, s, nu)
+        return out[:, 0] if scalar else out
+
+    # -- derived results ------------------------------------------------------------------------------
+    def clamp_moments(self) -> tuple[np.ndarray, np.ndarray]:
+        """Leading-order clamp bending moments (M(0), M(1)), each shape (3,), in closed form.
+
+        From M = eps^2 R' x R'' (Eq. 7_5) with R'' = O(1/eps) in the layers and Eq. (24) at the clamp:
+        M(0) = eps D0 = eps |C0| rho_inf e_eta and M(1) = -eps |j - C0| sigma_inf e_gamma; the magnitudes
+        are 2 eps sqrt(tension at the clamp) sin(phi_0/2), phi_0 the layer's turn angle.
+        """
+        self._need_composite()
+        return self.epsilon * self.bottom.D, -self.epsilon * self.top.D
+
+    @property
+    def total_twist0(self) -> float:
+        """Leading-order (epsilon -> 0) total twist Tw (Eq. 5 on the O(1) shape), or the given Tw.
+
+        The outer catenary is planar in a vertical plane, so ((R0' x R0'').j) = 0 and only the layers
+        contribute, each in closed form (:func:`~heavyrod.asymptotic.inner.layer_twist`).
+        """
+        p = self.problem
+        if not p.rotation_specified:
+            return p.given_total_twist
+        self._need_composite()
+        geometric = layer_twist(p.B0, self.bottom.N) + layer_twist(-self.top.N, p.B1)
+        return (p.twist.phi1 + geometric) / (2.0 * math.pi)
+
+    @cached_property
+    def total_twist(self) -> float:
+        """Tw from Eq. (5) evaluated on the composite shape (rotation condition), or the given Tw."""
+        p = self.problem
+        if not p.rotation_specified:
+            return p.given_total_twist
+        if self.outer_expansion is None:
+            return p.twist.phi1 / (2.0 * math.pi)
+        geometric = layer_quadrature(lambda x: twist_rate_geometric(self.derivative(x, 1), self.derivative(x, 2)),
+                                     p.epsilon)
+        return float((p.twist.phi1 - geometric) / (2.0 * math.pi))
+
+    @property
+    def error_estimate(self) -> float | None:
+        """Size of the first neglected term, eps^2 times the scale of the O(eps^2) terms (docs/asymptotics.md)."""
+        if self.outer_expansion is None:
+            return None
+        scale = 1.0 + float(np.linalg.norm(self.C1)) + 1.0 / self.bottom.k**2 + 1.0 / self.top.k**2
+        return self.epsilon**2 * scale
+
+    @cached_property
+    def diagnostics(self) -> Diagnostics:
+        """Independent checks (:func:`~heavyrod.solution.check_solution`), the error estimate, notes."""
+        if self._C0 is None:
+            checks = Checks(max_residual=math.inf, bc_residual=math.inf, unit_tangent_error=math.inf,
+                            twist_residual=None, n_points=0)
+        else:
+            checks = check_solution(self)
+        return Diagnostics(checks=checks, error_estimate=self.error_estimate, notes=self._notes)
+
+
+def _warn(notes: list[str], message: str) -> None:
+    notes.append(message)
+    warnings.warn(message, ValidityWarning, stacklevel=3)
+
+
+def solve(problem: RodProblem, **options) -> AsymptoticSolution:
+    """The matched asymptotic solution of ``problem`` (Section 3), with the corrections of
+    docs/corrections.md.  No options are used at present (accepted for interface symmetry).
+
+    Warns (:class:`~heavyrod.errors.ValidityWarning`) for eps > 0.1, layers that are not thin, a
+    tangent near the vertical in a layer, and the compressive branch; returns ``Status.NO_SOLUTION``
+    when C0 or the layer constants do not exist (never NaN).
+    """
+    notes: list[str] = []
+    eps = problem.epsilon
+    if eps > EPSILON_WARN:
+        _warn(notes, f"epsilon = {eps:g} > {EPSILON_WARN:g} is not small: the asymptotic error "
+                     "O(epsilon^2) is not small either")
+    try:
+        C0 = catenary_constant(problem.A0, problem.A1, problem.branch)
+    except CatenaryError as exc:
+        _warn(notes, str(exc))
+        return AsymptoticSolution(problem, None, None, None, None, Status.NO_SOLUTION, str(exc), tuple(notes))
+    if problem.branch is Branch.COMPRESSIVE:
+        reason = ("compressive branch: the tension at the clamps is negative, so no decaying clamp layer "
+                  "exists (Eq. 32 has no real solution for alpha = +1); only the outer R0 is available")
+        _warn(notes, reason)
+        return AsymptoticSolution(problem, None, None, None, C0, Status.NO_SOLUTION, reason, tuple(notes))
+    try:
+        bottom = ClampLayer.solve(C0, problem.B0)
+        top = ClampLayer.solve(_J - C0, -problem.B1)
+    except LayerError as exc:
+        _warn(notes, str(exc))
+        return AsymptoticSolution(problem, None, None, None, C0, Status.NO_SOLUTION, str(exc), tuple(notes))
+    for name, layer in (("s = 0", bottom), ("s = 1", top)):
+        width = eps / layer.k
+        if width > LAYER_WIDTH_WARN:
+            _warn(notes, f"the clamp layer at {name} has width epsilon/sqrt(T) = {width:.3g} > "
+                         f"{LAYER_WIDTH_WARN:g}: the layers are not thin")
+    vertical = max(_max_vertical(problem.B0, bottom.N), _max_vertical(-top.N, problem.B1))
+    if 1.0 - vertical < VERTICAL_WARN:
+        _warn(notes, f"the tangent comes within {math.degrees(math.acos(min(vertical, 1.0))):.3g} deg of "
+                     "the vertical in a clamp layer: theta near pi/2, where the rotation condition (Eq. 5) "
+                     "is singular")
+    notes.append("clamp-layer constants from the corrected Eqs. (35)/(39): sech^2 r = (1 - tau0.N)/2 "
+                 "(docs/corrections.md)")
+    outer = first_order_outer(problem.A0, C0, bottom, top)
+    return AsymptoticSolution(problem, outer, bottom, top, C0, Status.ASYMPTOTIC, "", tuple(notes))

@@ -1,0 +1,210 @@
+"""Matched asymptotics of the planar J-lay with a moment-free touchdown (issue 8; docs/touchdown.md).
+
+Planar form of Eq. (13) with s measured from the TDP (normal component, theta the tangent angle,
+H = -c_x the horizontal tension, c_y the other constant of Eq. 10):
+
+    eps^2 theta'' = H sin(theta) + (c_y - s) cos(theta),     theta(0) = theta'(0) = 0 at the TDP.
+
+* Outer (eps -> 0): the catenary tan(theta) = (s - c_y)/H with its vertex at s = c_y; corrections
+  are O(eps^2) for given (H, c_y): there is no O(eps) outer term.
+* TDP layer (xi = s/eps, theta = eps Theta): Theta'' = H Theta + c_y/eps - xi with Theta(0) =
+  Theta'(0) = 0 and no growing exponential gives c_y = eps/sqrt(H) and
+  Theta = (xi - H^(-1/2))/H + H^(-3/2) exp(-sqrt(H) xi): the curvature rises from 0 to the vertex
+  curvature 1/H as 1 - exp(-sqrt(H) s/eps).  The outer vertex lies eps/sqrt(H) along the line from
+  the TDP: the TDP moves eps/sqrt(H) away from the vessel and the line is eps/sqrt(H) longer
+  (dimensionally sqrt(EI/H)).
+* Vessel layer (zeta = (ell - s)/eps): the clamp turns the outer tangent by Delta = theta1 - theta_o
+  through the planar elastica tan(phi/4) = tan(Delta/4) exp(-sqrt(T_o) zeta) (T_o the outer tension
+  there); it moves the end of the outer curve by eps/sqrt(T_o) (-2 (1 - cos(Delta/2)) t_o +
+  2 sin(Delta/2) n_o) and carries the clamp moment 2 eps sqrt(T_o) sin(Delta/2) (+ eps^2 H/T_o^2).
+* Sagbend maximum: composite curvature H/(H^2 + (s - c_y)^2) - exp(-sqrt(H) s/eps)/H is largest at
+  s* = eps/sqrt(H) (1 + W0(H^3/(2 e eps^2))) (Lambert W), where eps^2 kappa = (eps^2/H)
+  (1 - eps^2 W (W + 2)/H^3).
+
+Everything is dimensionless with the problem's reference length (:mod:`heavyrod.touchdown`).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import root
+from scipy.special import lambertw
+
+from ..errors import InputError
+from ..touchdown import TouchdownProblem
+
+__all__ = ["TouchdownAsymptotics", "touchdown_asymptotics"]
+
+
+def _vessel_layer_shift(eps: float, H: float, u: float, theta1: float) -> tuple[float, float]:
+    """(dx, dy): clamp position minus the end of the outer catenary, from the vessel layer."""
+    T_o, theta_o = math.hypot(H, u), math.atan2(u, H)
+    half = 0.5 * (theta1 - theta_o)
+    a, b = -2.0 * (1.0 - math.cos(half)), 2.0 * math.sin(half)
+    scale = eps / math.sqrt(T_o)
+    return scale * (a * math.cos(theta_o) - b * math.sin(theta_o)), scale * (a * math.sin(theta_o) + b * math.cos(theta_o))
+
+
+def _span(eps: float, H: float, u: float, theta1: float) -> float:
+    """Distance along the route from the TDP to the clamp: eps/sqrt(H) + H asinh(u/H) + layer shift."""
+    return eps / math.sqrt(H) + H * math.asinh(u / H) + _vessel_layer_shift(eps, H, u, theta1)[0]
+
+
+def _equations(problem: TouchdownProblem, eps: float):
+    """Residuals F(H, u) of the clamp height and of the vessel input, to O(eps)."""
+    d, th = problem.clamp_height, problem.theta1
+    name, value = problem.vessel_input
+
+    def F(z):
+        H, u = z
+        if not (H > 0 and u > 0):
+            return [1e3, 1e3]
+        height = math.hypot(H, u) - H + _vessel_layer_shift(eps, H, u, th)[1] - d
+        if name == "top_tension":
+            extra = u * math.sin(th) + H * math.cos(th) + problem._hydrostatic_top - value
+        elif name == "horizontal_tension":
+            extra = H - value
+        else:
+            extra = _span(eps, H, u, th) - value
+        return [height, extra]
+
+    return F
+
+
+@dataclass(frozen=True)
+class TouchdownAsymptotics:
+    """Two-term (O(eps)) matched asymptotic solution of a planar :class:`TouchdownProblem`.
+
+    Attributes (dimensionless, reference length): ``H`` horizontal tension (-c_x), ``u`` arclength from
+    the outer vertex to the clamp, ``c_y`` = eps/sqrt(H) (the vertex lies c_y along the line from the
+    TDP), ``suspended_length`` = u + c_y, ``tdp_position`` X_T, ``delta`` the clamp's turn of the outer
+    tangent (theta1 - theta_o).
+    """
+
+    problem: TouchdownProblem
+    H: float
+    u: float
+
+    @property
+    def epsilon(self) -> float:
+        return self.problem.epsilon
+
+    @property
+    def c_y(self) -> float:
+        return self.epsilon / math.sqrt(self.H)
+
+    @property
+    def C(self) -> np.ndarray:
+        """C of Eq. (10) with s from the TDP, to O(eps): (-H, eps/sqrt(H), 0)."""
+        return np.array([-self.H, self.c_y, 0.0])
+
+    @property
+    def suspended_length(self) -> float:
+        return self.u + self.c_y
+
+    @property
+    def outer_tension_top(self) -> float:
+        return math.hypot(self.H, self.u)
+
+    @property
+    def delta(self) -> float:
+        return self.problem.theta1 - math.atan2(self.u, self.H)
+
+    @property
+    def layback(self) -> float:
+        return _span(self.epsilon, self.H, self.u, self.problem.theta1)
+
+    @property
+    def tdp_position(self) -> float:
+        return float(self.problem.A1[0]) - self.layback
+
+    @property
+    def top_tension(self) -> float:
+        """True tension at the clamp, Eq. (12): (ell - c_y) sin(theta1) + H cos(theta1) + hydrostatic."""
+        th = self.problem.theta1
+        return self.u * math.sin(th) + self.H * math.cos(th) + self.problem._hydrostatic_top
+
+    @property
+    def bottom_tension(self) -> float:
+        """Effective tension at the TDP: H."""
+        return self.H
+
+    @property
+    def clamp_moment(self) -> float:
+        """|M| at the vessel clamp: eps^2 (H/T_o^2 + 2 sqrt(T_o) sin(Delta/2)/eps)."""
+        T_o = self.outer_tension_top
+        return abs(self.epsilon**2 * self.H / T_o**2 + 2.0 * self.epsilon * math.sqrt(T_o) * math.sin(0.5 * self.delta))
+
+    @property
+    def _lambert(self) -> float:
+        return float(lambertw(self.H**3 / (2.0 * math.e * self.epsilon**2)).real)
+
+    @property
+    def max_sagbend_position(self) -> float:
+        """s* = eps/sqrt(H) (1 + W0(H^3/(2 e eps^2))), arclength from the TDP."""
+        return self.c_y * (1.0 + self._lambert)
+
+    @property
+    def max_sagbend_moment(self) -> float:
+        """(eps^2/H) (1 - eps^2 W (W + 2)/H^3)."""
+        W = self._lambert
+        return self.epsilon**2 / self.H * (1.0 - self.epsilon**2 * W * (W + 2.0) / self.H**3)
+
+    # -- the composite along the line (s from the TDP, reference units) -------------------------------
+    def _vessel_layer(self, s):
+        T_o = self.outer_tension_top
+        k = math.sqrt(T_o) / self.epsilon
+        a = math.tan(0.25 * self.delta)
+        e = np.exp(-k * (self.suspended_length - np.asarray(s, float)))
+        return 4.0 * np.arctan(a * e), 4.0 * a * k * e / (1.0 + (a * e) ** 2)
+
+    def angle(self, s) -> np.ndarray:
+        """Composite tangent angle: outer + TDP layer + vessel layer - common parts."""
+        s = np.asarray(s, float)
+        eps, H = self.epsilon, self.H
+        return (np.arctan((s - self.c_y) / H) + eps * H**-1.5 * np.exp(-math.sqrt(H) * s / eps)
+                + self._vessel_layer(s)[0])
+
+    def curvature(self, s) -> np.ndarray:
+        """d theta/ds of :meth:`angle`."""
+        s = np.asarray(s, float)
+        eps, H = self.epsilon, self.H
+        return (H / (H**2 + (s - self.c_y) ** 2) - np.exp(-math.sqrt(H) * s / eps) / H
+                + self._vessel_layer(s)[1])
+
+    def table(self, n: int = 4000) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(s, R, t, dt) on a grid graded into both layers: R by trapezoidal quadrature of the composite
+        tangent from the TDP (X_T, 0, 0).  Shapes (m,), (3, m), (3, m), (3, m)."""
+        ell, eps = self.suspended_length, self.epsilon
+        x = np.linspace(0.0, 1.0, n)
+        grade = np.unique(np.concatenate([x, np.geomspace(1e-4 * eps, min(40 * eps, 0.5), n // 4) / ell]))
+        s = ell * np.unique(np.concatenate([grade, 1.0 - grade]))
+        theta, kappa = self.angle(s), self.curvature(s)
+        t = np.stack([np.cos(theta), np.sin(theta), np.zeros_like(s)])
+        dt = kappa * np.stack([-np.sin(theta), np.cos(theta), np.zeros_like(s)])
+        steps = 0.5 * (t[:, 1:] + t[:, :-1]) * np.diff(s)
+        R = np.concatenate([np.zeros((3, 1)), np.cumsum(steps, axis=1)], axis=1)
+        R[0] += self.tdp_position
+        return s, R, t, dt
+
+
+def touchdown_asymptotics(problem: TouchdownProblem) -> TouchdownAsymptotics:
+    """The two-term asymptotic solution of a planar touchdown problem (module docstring)."""
+    if not isinstance(problem, TouchdownProblem):
+        raise InputError("problem", problem, "a heavyrod.touchdown.TouchdownProblem")
+    if not problem.planar:
+        raise InputError("lateral_offset, psi1", (problem.lateral_offset, problem.psi1),
+                         "0 and 0: the asymptotic touchdown solution is planar (use the numerical one)")
+    z = None
+    cat = problem.reference_catenary
+    start = np.array([cat.horizontal_tension, cat.span_length])
+    for eps in (0.0, problem.epsilon):
+        out = root(_equations(problem, eps), start if z is None else z, method="hybr", options={"xtol": 1e-13})
+        if not out.success or not np.all(out.x > 0):
+            raise InputError(problem.vessel_input[0], problem.vessel_input[1],
+                             "a vessel input for which a catenary reaches the clamp (no root of the "
+                             f"touchdown matching equations at eps = {eps:g})")
+        z = out.x
+    return TouchdownAsymptotics(problem=problem, H=float(z[0]), u=float(z[1]))
