@@ -1,0 +1,239 @@
+"""The J-lay problem with a moment-free touchdown (lift-off) from a flat rigid sea floor (issue 8).
+
+The paper's clamped model fixes the suspended length and clamps the line at the sea floor.  Here the
+line already laid on the (rigid, flat) sea floor ``Y = 0`` runs along the route ``B0 = i``; it lifts off
+at a touchdown point (TDP) ``(X_T, 0, 0)`` whose place ``X_T`` along the route is unknown, with tangent
+``B0`` and no bending moment in the vertical plane (``R''(0).j = 0``); the suspended length ``ell`` is
+unknown.  The vessel end is clamped as in the clamped model, and the vessel supplies one more quantity:
+the top tension, the horizontal tension or the layback (see docs/touchdown.md for the count of unknowns
+and conditions, and why, out of the vertical plane, the laid line acts as a clamp).
+
+Everything is dimensionless with a *reference* length ``Lref`` that does not depend on the unknown
+suspended length (the lay front end takes the near-catenary length of Eqs. 47-49 for the stern angle,
+so that ``epsilon`` equals the clamped model's): lengths in ``Lref``, forces in ``w Lref``, moments in
+``w Lref^2`` (``w = m (1 - sigma) g``), ``epsilon^2 = B / (w Lref^3)``.  The solution of a
+:class:`TouchdownProblem` is, once ``ell`` is known, a clamped rod of length ``ell`` (a
+:class:`~heavyrod.problem.RodProblem` with ``epsilon_L = epsilon ell^(-3/2)``, see
+:meth:`TouchdownProblem.equivalent_problem`), so all the shared post-processing applies to it.
+
+Frame: x along the route, y up from the sea floor, z across; the vessel clamp is at
+``A1 = (vessel_position, clamp_height, lateral_offset)``.  ``vessel_position`` defaults to the layback
+of the reference catenary (the bending-free catenary with the stern angle and clamp height, vertex at
+x = 0), so that ``X_T`` is the shift of the TDP from the catenary's (negative: away from the vessel).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import InputError
+from .geometry import tangent_from_angles
+from .problem import RodProblem, SpecifiedRotation, SpecifiedTorque, TwistCondition, _finite
+
+__all__ = ["TouchdownProblem", "ReferenceCatenary", "VESSEL_INPUTS", "solve_touchdown"]
+
+VESSEL_INPUTS = ("top_tension", "horizontal_tension", "layback")
+
+
+@dataclass(frozen=True)
+class ReferenceCatenary:
+    """A bending-free catenary with its vertex on the sea floor (Eqs. 47-49), dimensionless.
+
+    horizontal_tension : H (effective, = -c_x), > 0.
+    span_length : u, arclength from the vertex to the top.
+    Derived: ``height = sqrt(H^2 + u^2) - H``, ``layback = H asinh(u/H)``, ``top_tension = sqrt(H^2 + u^2)``
+    (effective), ``top_angle = atan(u/H)``.
+    """
+
+    horizontal_tension: float
+    span_length: float
+
+    @classmethod
+    def from_angle(cls, theta1: float, height: float) -> "ReferenceCatenary":
+        """The catenary reaching ``height`` with top angle ``theta1`` (Eq. 48): H = d cos/(1 - cos)."""
+        c = math.cos(theta1)
+        H = height * c / (1.0 - c)
+        return cls(H, H * math.tan(theta1))
+
+    @classmethod
+    def from_horizontal_tension(cls, H: float, height: float) -> "ReferenceCatenary":
+        return cls(H, math.sqrt(height * (2.0 * H + height)))
+
+    @property
+    def height(self) -> float:
+        return math.hypot(self.horizontal_tension, self.span_length) - self.horizontal_tension
+
+    @property
+    def layback(self) -> float:
+        return self.horizontal_tension * math.asinh(self.span_length / self.horizontal_tension)
+
+    @property
+    def top_tension(self) -> float:
+        return math.hypot(self.horizontal_tension, self.span_length)
+
+    @property
+    def top_angle(self) -> float:
+        return math.atan2(self.span_length, self.horizontal_tension)
+
+
+@dataclass(frozen=True)
+class TouchdownProblem:
+    """A J-lay with a free touchdown point, dimensionless with a reference length (module docstring).
+
+    Parameters
+    ----------
+    epsilon : epsilon^2 = B / (w Lref^3), > 0.
+    clamp_height : height of the vessel clamp above the sea floor, > 0 (the water depth when the
+        clamp is at the surface).
+    theta1 : stern angle [rad] in (0, pi/2) (Eq. 45).
+    psi1 : yaw [rad] in (-pi/2, pi/2) (Eq. 45).
+    lateral_offset : a3, across the route.
+    twist : :class:`~heavyrod.problem.SpecifiedRotation` (phi1, default 0) or ``SpecifiedTorque``, whose
+        ``total_twist`` here is the twist per reference length Tw_ref (Q = 2 pi kappa eps^2 Tw_ref in
+        units of w Lref^2; the total twist is Tw_ref ell).
+    top_tension, horizontal_tension, layback : the one extra vessel input (at most one).  Top tension:
+        the true (wall) tension of Eq. (12) at the clamp; horizontal tension: -c_x, the constant route
+        component of the horizontal force, which is the effective tension at the TDP; layback: the
+        distance along the route from the TDP to the clamp.  None of them: the top tension of the
+        reference catenary for this stern angle (Eqs. 47-49), so that epsilon -> 0 gives that catenary.
+    kappa : K/B (Eq. 2), > 0.    sigma : m_f/m in [0, 1).
+    water_depth : D, the sea surface above the sea floor (Eq. 12); None: ``clamp_height``.
+    vessel_position : x of the clamp along the route; None: the reference catenary's layback.
+    """
+
+    epsilon: float
+    clamp_height: float
+    theta1: float
+    psi1: float = 0.0
+    lateral_offset: float = 0.0
+    twist: TwistCondition = field(default_factory=SpecifiedRotation)
+    top_tension: float | None = None
+    horizontal_tension: float | None = None
+    layback: float | None = None
+    kappa: float = 0.75
+    sigma: float = 0.0
+    water_depth: float | None = None
+    vessel_position: float | None = None
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        for name in ("epsilon", "clamp_height", "theta1", "psi1", "lateral_offset", "kappa", "sigma"):
+            _finite(name, getattr(self, name))
+            set_(self, name, float(getattr(self, name)))
+        if not self.epsilon > 0:
+            raise InputError("epsilon", self.epsilon, "a finite number > 0")
+        if not self.clamp_height > 0:
+            raise InputError("clamp_height", self.clamp_height, "a height > 0 above the sea floor")
+        if not 0.0 < self.theta1 < math.pi / 2:
+            raise InputError("theta1", self.theta1, "a stern angle in (0, pi/2) rad, i.e. (0, 90) deg")
+        if not -math.pi / 2 < self.psi1 < math.pi / 2:
+            raise InputError("psi1", self.psi1, "a yaw in (-pi/2, pi/2) rad, i.e. (-90, 90) deg")
+        if not self.kappa > 0:
+            raise InputError("kappa", self.kappa, "a finite number > 0")
+        if not 0.0 <= self.sigma < 1.0:
+            raise InputError("sigma", self.sigma, "a number in [0, 1) (sigma >= 1 floats)")
+        if not isinstance(self.twist, (SpecifiedRotation, SpecifiedTorque)):
+            raise InputError("twist", self.twist, "SpecifiedRotation(phi1) or SpecifiedTorque(total_twist)")
+        for name in ("water_depth", "vessel_position"):
+            if getattr(self, name) is not None:
+                _finite(name, getattr(self, name))
+                set_(self, name, float(getattr(self, name)))
+        if self.water_depth is not None and not self.water_depth > 0:
+            raise InputError("water_depth", self.water_depth, "a depth > 0")
+        given = [n for n in VESSEL_INPUTS if getattr(self, n) is not None]
+        if len(given) > 1:
+            raise InputError(given[1], getattr(self, given[1]),
+                             f"at most one of {', '.join(VESSEL_INPUTS)} (got {', '.join(given)})")
+        for name in given:
+            _finite(name, getattr(self, name))
+            set_(self, name, float(getattr(self, name)))
+        if self.top_tension is not None:
+            least = self.clamp_height * math.sin(self.theta1) + self._hydrostatic_top
+            if not self.top_tension > least:
+                raise InputError("top_tension", self.top_tension,
+                                 f"a tension > {least:.6g} (the weight of a line hanging from the clamp to "
+                                 "the sea floor, times sin(theta1), plus the hydrostatic term of Eq. 12)")
+        for name in ("horizontal_tension", "layback"):
+            if getattr(self, name) is not None and not getattr(self, name) > 0:
+                raise InputError(name, getattr(self, name), "a value > 0")
+
+    # -- derived quantities -----------------------------------------------------------------------
+    @property
+    def B1(self) -> np.ndarray:
+        """Clamp tangent, Eq. (45)."""
+        return tangent_from_angles(self.theta1, self.psi1)
+
+    @property
+    def B0(self) -> np.ndarray:
+        return np.array([1.0, 0.0, 0.0])
+
+    @property
+    def reference_catenary(self) -> ReferenceCatenary:
+        """The bending-free catenary with this stern angle and clamp height (Eqs. 47-49)."""
+        return ReferenceCatenary.from_angle(self.theta1, self.clamp_height)
+
+    @property
+    def A1(self) -> np.ndarray:
+        """The vessel clamp (vessel_position, clamp_height, lateral_offset)."""
+        x = self.reference_catenary.layback if self.vessel_position is None else self.vessel_position
+        return np.array([x, self.clamp_height, self.lateral_offset])
+
+    @property
+    def depth(self) -> float:
+        """D of Eq. (12): the water surface above the sea floor."""
+        return self.clamp_height if self.water_depth is None else self.water_depth
+
+    @property
+    def _hydrostatic_top(self) -> float:
+        """sigma (Y(1) - D)/(1 - sigma) at the clamp: true minus effective tension there (Eq. 12)."""
+        return self.sigma * (self.clamp_height - self.depth) / (1.0 - self.sigma)
+
+    @property
+    def vessel_input(self) -> tuple[str, float]:
+        """(name, value) of the extra vessel condition; the reference catenary's top tension by default."""
+        for name in VESSEL_INPUTS:
+            if getattr(self, name) is not None:
+                return name, getattr(self, name)
+        return "top_tension", self.reference_catenary.top_tension + self._hydrostatic_top
+
+    @property
+    def vessel_input_given(self) -> bool:
+        return any(getattr(self, n) is not None for n in VESSEL_INPUTS)
+
+    @property
+    def planar(self) -> bool:
+        """No out-of-plane input: the solution stays in the x-y plane (with no twist input)."""
+        return self.lateral_offset == 0.0 and self.psi1 == 0.0
+
+    @property
+    def rotation_specified(self) -> bool:
+        return isinstance(self.twist, SpecifiedRotation)
+
+    def equivalent_problem(self, suspended_length: float, tdp_position: float) -> RodProblem:
+        """The clamped :class:`~heavyrod.problem.RodProblem` a touchdown solution solves, in units of
+        its own suspended length ``ell``: A0 = 0 at the TDP, B0 = i, A1 = (A1 - (X_T, 0, 0))/ell,
+        epsilon_L = epsilon ell^(-3/2), depth D/ell; a rotation condition unchanged (Tw is scale free), a
+        torque condition with Tw = Tw_ref ell (same Q)."""
+        ell = float(suspended_length)
+        end = (self.A1 - np.array([tdp_position, 0.0, 0.0])) / ell
+        twist = self.twist
+        if isinstance(twist, SpecifiedTorque):
+            twist = SpecifiedTorque(twist.total_twist * ell)
+        return RodProblem(epsilon=self.epsilon * ell**-1.5, end=tuple(end), end_tangent=tuple(self.B1),
+                          twist=twist, kappa=self.kappa, sigma=self.sigma, depth=self.depth / ell)
+
+
+def solve_touchdown(problem: TouchdownProblem, method: str = "numeric", **options):
+    """Solve a :class:`TouchdownProblem`: ``"numeric"`` (:func:`heavyrod.numeric.touchdown.solve_touchdown`)
+    or ``"asymptotic"`` (:func:`heavyrod.asymptotic.touchdown.touchdown_asymptotics`, planar only)."""
+    if not isinstance(problem, TouchdownProblem):
+        raise InputError("problem", problem, "a heavyrod.touchdown.TouchdownProblem")
+    if method == "numeric":
+        from .numeric.touchdown import solve_touchdown as _solve
+    elif method == "asymptotic":
+        from .asymptotic.touchdown import touchdown_asymptotics as _solve
+    else:
+        raise InputError("method", method, "'numeric' or 'asymptotic'")
+    return _solve(problem, **options)
