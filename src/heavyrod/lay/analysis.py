@@ -30,7 +30,8 @@ def analyse(case: LayCase, method: str | None = None, **solver_options) -> LayRe
     ----------
     case : the :class:`LayCase`.
     method : "auto", "numeric" or "asymptotic"; default ``case.analysis.method``.
-    solver_options : passed to the solver (e.g. ``tol``, ``max_nodes`` for the numeric one).
+    solver_options : passed to the solver; for the numeric one they override ``case.analysis``'s
+        ``tol`` and ``max_nodes``.
 
     The sea-floor model ``case.seabed.model == "touchdown"`` goes to
     :func:`heavyrod.lay.touchdown.analyse_touchdown` (issue 8) with the same arguments.
@@ -47,11 +48,13 @@ def analyse(case: LayCase, method: str | None = None, **solver_options) -> LayRe
         from .touchdown import analyse_touchdown
         return analyse_touchdown(case, method=method, **solver_options)
     setup = lay_setup(case)
+    numeric_options = {**case.analysis.numeric_options, **solver_options}
     if method != "auto":
-        solution = api.solve(setup.problem, method=method, **solver_options)
+        solution = api.solve(setup.problem, method=method,
+                             **(numeric_options if method == "numeric" else solver_options))
         return LayResult(case=case, setup=setup, solution=solution, method=method,
                          method_note=f"{method} solver requested", model="clamped")
-    solution = api.solve(setup.problem, method="numeric", **solver_options)
+    solution = api.solve(setup.problem, method="numeric", **numeric_options)
     if solution.success:
         return LayResult(case=case, setup=setup, solution=solution, method="numeric",
                          method_note="auto: the numeric solver converged (the reference method)", model="clamped")

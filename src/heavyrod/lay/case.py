@@ -12,7 +12,7 @@ read the config schema of ``heavyrod lay case.toml``::
                     top_tension | horizontal_tension | layback   (touchdown model only)
     [seabed]        model = "touchdown" | "clamped"
     [allowables]    tension, bending_strain, min_bend_radius
-    [analysis]      method = "auto" | "numeric" | "asymptotic", points
+    [analysis]      method = "auto" | "numeric" | "asymptotic", points, tol, max_nodes
 
 each value a plain SI number or a string with units (``"323.9 mm"``, ``"80 deg"``).  Any error is an
 :class:`~heavyrod.errors.InputError` naming the key (``"pipe.wall_thickness"``), the value as written
@@ -153,16 +153,29 @@ class Allowables:
 @dataclass(frozen=True)
 class AnalysisOptions:
     """method : "auto" (numeric, falling back to asymptotic), "numeric" or "asymptotic";
-    points : number of uniformly spaced profile points (clamp layers are refined on top)."""
+    points : number of uniformly spaced profile points (clamp layers are refined on top);
+    tol, max_nodes : options of the numerical solver (None = its defaults)."""
 
     method: str = "auto"
     points: int = 201
+    tol: float | None = None
+    max_nodes: int | None = None
 
     def __post_init__(self):
         if self.method not in LAY_METHODS:
             raise InputError("analysis.method", self.method, f"one of {', '.join(map(repr, LAY_METHODS))}")
         if isinstance(self.points, bool) or not isinstance(self.points, int) or not 2 <= self.points <= 100_000:
             raise InputError("analysis.points", self.points, "an integer in [2, 100000]")
+        if self.tol is not None:
+            _check("analysis.tol", self.tol, "a tolerance in (0, 1)", lambda v: 0 < v < 1)
+        if self.max_nodes is not None and (isinstance(self.max_nodes, bool) or not isinstance(self.max_nodes, int)
+                                           or self.max_nodes < 2):
+            raise InputError("analysis.max_nodes", self.max_nodes, "an integer >= 2")
+
+    @property
+    def numeric_options(self) -> dict:
+        """The options given for the numerical solver, as keyword arguments."""
+        return {k: v for k, v in (("tol", self.tol), ("max_nodes", self.max_nodes)) if v is not None}
 
 
 @dataclass(frozen=True)
@@ -359,7 +372,8 @@ def _case_from_mapping(mapping: Mapping[str, Any]) -> LayCase:
     allowables = _build(Allowables, "allowables", raw_allow, _read("allowables", raw_allow))
     seabed = Seabed(**_plain(_table(mapping, "seabed", False), "seabed", {"model": str}))
     analysis = AnalysisOptions(**_plain(_table(mapping, "analysis", False), "analysis",
-                                        {"method": str, "points": int}))
+                                        {"method": str, "points": int, "tol": (int, float),
+                                         "max_nodes": int}))
     case_args = dict(section=section, environment=environment, vessel=vessel, seabed=seabed,
                      allowables=allowables, analysis=analysis, title=title)
     try:
@@ -372,11 +386,13 @@ def _case_from_mapping(mapping: Mapping[str, Any]) -> LayCase:
         raise
 
 
-def _plain(table: dict, name: str, schema: dict[str, type]) -> dict:
+def _plain(table: dict, name: str, schema: dict[str, type | tuple[type, ...]]) -> dict:
     """A table of plain (unit-less) values of the given types."""
+    words = {str: "string", int: "integer", float: "number"}
     for key, value in table.items():
         if key not in schema:
             raise InputError(f"{name}.{key}", value, f"one of the keys {', '.join(schema)} of [{name}]")
-        if isinstance(value, bool) or not isinstance(value, schema[key]):
-            raise InputError(f"{name}.{key}", value, f"a {schema[key].__name__}")
+        types = schema[key] if isinstance(schema[key], tuple) else (schema[key],)
+        if isinstance(value, bool) or not isinstance(value, types):
+            raise InputError(f"{name}.{key}", value, f"a {words[types[-1]]}")
     return table

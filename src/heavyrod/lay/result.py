@@ -26,6 +26,10 @@ PROFILE_COLUMNS = {
     "s": "m", "x": "m", "y": "m", "z": "m", "wall_tension": "N", "effective_tension": "N",
     "bending_moment": "N*m", "bending_strain": "-", "twisting_moment": "N*m",
 }
+_SHAPE_KEYS = ("top_tension", "bottom_tension", "top_wall_tension", "bottom_wall_tension", "min_wall_tension",
+               "max_wall_tension", "max_effective_tension", "max_bending_moment", "max_bending_moment_position",
+               "max_bending_strain", "max_bending_stress", "min_bend_radius", "bottom_clamp_moment",
+               "top_clamp_moment")
 _PROFILE_LAYER_POINTS = 60  # extra points graded into each end layer of the profile
 
 
@@ -60,6 +64,15 @@ class LayResult:
     def message(self) -> str:
         return self.solution.message
 
+    @property
+    def evaluable(self) -> bool:
+        """False when a failed solve left no solution to evaluate (its shape outputs are then None)."""
+        try:
+            self.solution.derivative(np.array([0.5]), 0)
+        except ValueError:
+            return False
+        return True
+
     # -- the quantities along the line --------------------------------------------------------------
     def _grid(self, points: int) -> np.ndarray:
         """Dimensionless s: ``points`` uniform plus points graded into both end layers (width ~ eps)."""
@@ -73,6 +86,8 @@ class LayResult:
         ``points`` uniform points (default ``case.analysis.points``) plus points graded into both end
         layers, so that the clamp peaks are resolved."""
         sol, scales = self.solution, self.setup.scales
+        if not self.evaluable:
+            return {name: np.empty(0) for name in PROFILE_COLUMNS}
         s = self._grid(self.case.analysis.points if points is None else points)
         R = sol.derivative(s, 0)
         curvature = np.linalg.norm(sol.derivative(s, 2), axis=0) / scales.length
@@ -96,22 +111,12 @@ class LayResult:
 
     # -- scalars ------------------------------------------------------------------------------------
     def summary(self) -> dict[str, Any]:
-        """Flat JSON-able dict of SI scalars (keys of issue 4; see docs/lay.md)."""
+        """Flat JSON-able dict of SI scalars (keys of issue 4; see docs/lay.md).  The outputs that need
+        the shape are None when a failed solve left no solution to evaluate."""
         case, setup, sol = self.case, self.setup, self.solution
         scales, problem = setup.scales, setup.problem
-        s = sample_grid(problem.epsilon)  # graded into both clamp layers: resolves the clamp peaks
-        curvature = np.linalg.norm(sol.derivative(s, 2), axis=0) / scales.length
-        moment = np.linalg.norm(sol.bending_moment(s), axis=0) * scales.moment
-        wall = sol.tension(s) * scales.force
-        effective = sol.effective_tension(s) * scales.force
-        ends = np.array([0.0, 1.0])
-        end_moment = np.linalg.norm(sol.bending_moment(ends), axis=0) * scales.moment
-        end_effective = sol.effective_tension(ends) * scales.force
-        end_wall = sol.tension(ends) * scales.force
-        i_max = int(np.argmax(moment))
-        max_strain = float(np.max(curvature)) * case.section.strain_diameter / 2.0
-        E = case.section.youngs_modulus
         C = np.asarray(sol.C, float)
+        checks = sol.diagnostics.checks  # None when a failed solve had nothing to check
         out: dict[str, Any] = {
             "model": self.model,
             "method": self.method,
@@ -120,21 +125,9 @@ class LayResult:
             "message": self.message,
             "section": case.section.kind,
             "suspended_length": scales.length,
-            "layback": float(sol.derivative(1.0, 0)[0]) * scales.length,
-            "top_tension": float(end_effective[1]),
-            "bottom_tension": float(end_effective[0]),
+            "layback": setup.layback,
             "horizontal_tension": float(np.hypot(C[0], C[2])) * scales.force,
-            "top_wall_tension": float(end_wall[1]),
-            "bottom_wall_tension": float(end_wall[0]),
-            "min_wall_tension": float(np.min(wall)),
-            "max_effective_tension": float(np.max(effective)),
-            "max_bending_moment": float(moment[i_max]),
-            "max_bending_moment_position": float(s[i_max]) * scales.length,
-            "max_bending_strain": max_strain,
-            "max_bending_stress": None if E is None else E * max_strain,
-            "min_bend_radius": float(1.0 / np.max(curvature)) if np.max(curvature) > 0 else None,
-            "bottom_clamp_moment": float(end_moment[0]),
-            "top_clamp_moment": float(end_moment[1]),
+            **dict.fromkeys(_SHAPE_KEYS),
             "twisting_moment": sol.twisting_moment * scales.moment,
             "total_twist": float(sol.total_twist),
             "epsilon": problem.epsilon,
@@ -152,12 +145,46 @@ class LayResult:
             "torsional_stiffness": case.torsional_stiffness,
             "force_scale": scales.force,
             "moment_scale": scales.moment,
-            "max_residual": sol.diagnostics.checks.max_residual,
+            "max_residual": None if checks is None else checks.max_residual,
         }
-        out.update(self.utilisation(max(out["max_effective_tension"], float(np.max(wall))), max_strain,
-                                    out["min_bend_radius"]))
+        if self.evaluable:
+            out.update(self._shape_outputs())
+            out.update(self.utilisation(max(out["max_effective_tension"], out["max_wall_tension"]),
+                                        out["max_bending_strain"], out["min_bend_radius"]))
         out.update(self.extra)
         return out
+
+    def _shape_outputs(self) -> dict[str, Any]:
+        """The outputs of :data:`_SHAPE_KEYS`, from the solution on a grid graded into both end layers."""
+        sol, scales = self.solution, self.setup.scales
+        s = sample_grid(self.setup.problem.epsilon)
+        curvature = np.linalg.norm(sol.derivative(s, 2), axis=0) / scales.length
+        moment = np.linalg.norm(sol.bending_moment(s), axis=0) * scales.moment
+        wall = sol.tension(s) * scales.force
+        ends = np.array([0.0, 1.0])
+        end_moment = np.linalg.norm(sol.bending_moment(ends), axis=0) * scales.moment
+        end_effective = sol.effective_tension(ends) * scales.force
+        end_wall = sol.tension(ends) * scales.force
+        i_max = int(np.argmax(moment))
+        max_strain = float(np.max(curvature)) * self.case.section.strain_diameter / 2.0
+        E = self.case.section.youngs_modulus
+        return {
+            "layback": float(sol.derivative(1.0, 0)[0]) * scales.length,
+            "top_tension": float(end_effective[1]),
+            "bottom_tension": float(end_effective[0]),
+            "top_wall_tension": float(end_wall[1]),
+            "bottom_wall_tension": float(end_wall[0]),
+            "min_wall_tension": float(np.min(wall)),
+            "max_wall_tension": float(np.max(wall)),
+            "max_effective_tension": float(np.max(sol.effective_tension(s))) * scales.force,
+            "max_bending_moment": float(moment[i_max]),
+            "max_bending_moment_position": float(s[i_max]) * scales.length,
+            "max_bending_strain": max_strain,
+            "max_bending_stress": None if E is None else E * max_strain,
+            "min_bend_radius": float(1.0 / np.max(curvature)) if np.max(curvature) > 0 else None,
+            "bottom_clamp_moment": float(end_moment[0]),
+            "top_clamp_moment": float(end_moment[1]),
+        }
 
     def utilisation(self, max_tension: float, max_strain: float, min_radius: float | None) -> dict[str, Any]:
         """Utilisation ratios (demand / allowable; a radius: allowable / demand) and pass/fail for the
