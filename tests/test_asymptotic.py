@@ -233,17 +233,17 @@ def test_layer_twist_closed_form_matches_quadrature():
 
 
 def test_leading_order_twist_agrees_with_eq5_on_the_composite(sol):
-    """2 pi Tw from Eq. (5) on the composite tends to the closed-form leading order as eps -> 0."""
+    """Tw from Eq. (5) on the composite (quadrature) tends to the closed-form leading order as eps -> 0."""
     make = figure2 if sol.problem.end[0] == 0.75 else near_catenary
-    diffs = [abs(solve(make(eps)).total_twist - sol.total_twist0) for eps in (0.004, 0.002)]
-    assert diffs[1] < 0.7 * diffs[0] + 1e-9
-    assert diffs[1] < 0.02
-    assert sol.diagnostics.checks.twist_residual < 1e-10
+    diffs = [abs((a := solve(make(eps))).total_twist_composite - a.total_twist) for eps in (0.004, 0.002)]
+    assert diffs[1] < 0.7 * diffs[0]
+    assert diffs[1] < 0.01
+    assert solve(make(0.05)).total_twist == sol.total_twist          # eps-independent
 
 
 def test_specified_torque_keeps_the_given_twist():
     sol = solve(figure2(0.01, twist=hr.SpecifiedTorque(0.3)))
-    assert sol.total_twist == 0.3 and sol.total_twist0 == 0.3
+    assert sol.total_twist == 0.3 and sol.total_twist_composite == 0.3
     assert_allclose(sol.twisting_moment, 0.01**2 * 2 * math.pi * 0.75 * 0.3)
 
 
@@ -315,4 +315,4 @@ def test_mirror_symmetry_flips_twist():
     assert_allclose(b.C1, a.C1 * flip, atol=1e-12)
     s = np.linspace(0, 1, 21)
     assert_allclose(b.derivative(s), a.derivative(s) * flip[:, None], atol=1e-12)
-    assert_allclose(b.total_twist0, -a.total_twist0, atol=1e-13)
+    assert_allclose(b.total_twist, -a.total_twist, atol=1e-13)

@@ -211,27 +211,29 @@ class AsymptoticSolution(RodSolution):
         return self.epsilon * self.bottom.D, -self.epsilon * self.top.D
 
     @property
-    def total_twist0(self) -> float:
-        """Leading-order (epsilon -> 0) total twist Tw (Eq. 5 on the O(1) shape), or the given Tw.
-
-        The outer catenary is planar in a vertical plane, so ((R0' x R0'').j) = 0 and only the layers
-        contribute, each in closed form (:func:`~heavyrod.asymptotic.inner.layer_twist`).
-        """
-        p = self.problem
-        if not p.rotation_specified:
-            return p.given_total_twist
-        self._need_composite()
-        geometric = layer_twist(p.B0, self.bottom.N) + layer_twist(-self.top.N, p.B1)
-        return (p.twist.phi1 + geometric) / (2.0 * math.pi)
-
-    @cached_property
     def total_twist(self) -> float:
-        """Tw from Eq. (5) evaluated on the composite shape (rotation condition), or the given Tw."""
+        """Leading-order total twist Tw: Eq. (5) on the O(1) asymptotic shape (rotation condition), or
+        the given Tw (Eq. 9).
+
+        The outer catenary lies in a vertical plane, so ((R0' x R0'').j) = 0 and only the clamp layers
+        contribute, each in closed form (:func:`~heavyrod.asymptotic.inner.layer_twist`); the result is
+        the eps -> 0 limit of the exact Tw (error O(eps)).
+        """
         p = self.problem
         if not p.rotation_specified:
             return p.given_total_twist
         if self.outer_expansion is None:
             return p.twist.phi1 / (2.0 * math.pi)
+        geometric = layer_twist(p.B0, self.bottom.N) + layer_twist(-self.top.N, p.B1)
+        return (p.twist.phi1 + geometric) / (2.0 * math.pi)
+
+    @cached_property
+    def total_twist_composite(self) -> float:
+        """Tw from Eq. (5) evaluated on the composite by quadrature (:func:`~heavyrod.solution.layer_quadrature`);
+        differs from :attr:`total_twist` by O(eps), like the exact Tw but with a different O(eps) term."""
+        p = self.problem
+        if not p.rotation_specified or self.outer_expansion is None:
+            return self.total_twist
         geometric = layer_quadrature(lambda x: twist_rate_geometric(self.derivative(x, 1), self.derivative(x, 2)),
                                      p.epsilon)
         return float((p.twist.phi1 - geometric) / (2.0 * math.pi))
