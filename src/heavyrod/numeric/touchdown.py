@@ -229,7 +229,8 @@ class TouchdownSolution(RodSolution):
     the TDP (s = 0, the origin) to the clamp, ``C`` and forces in units of w L with L the suspended
     length.  Touchdown quantities in reference units: ``touchdown_problem``, ``suspended_length`` (ell),
     ``tdp_position`` (X_T), ``layback``, ``horizontal_tension`` (-c_x), ``tdp_reaction`` (the point force
-    of the sea floor at the TDP, -c_y j - c_z k), ``touchdown_checks``; ``C_reference`` (C in w Lref).
+    of the sea floor on the line at the TDP, c_y j + c_z k), ``touchdown_checks``; ``C_reference`` (C in
+    w Lref).
     """
 
     method = "numeric"
@@ -265,8 +266,10 @@ class TouchdownSolution(RodSolution):
 
     @property
     def tdp_reaction(self) -> np.ndarray:
-        """Point force of the sea floor on the line at the TDP (shear jump, Eq. 10 at s = 0): -c_y j - c_z k."""
-        return np.array([0.0, -self.C_reference[1], -self.C_reference[2]])
+        """Point force of the sea floor on the line at the TDP: the jump of the internal force, whose shear
+        is V(0+) = -c_y j - c_z k by Eq. (10) at s = 0 and zero on the straight laid line; so c_y j + c_z k
+        (c_y > 0: the floor pushes up, as a rigid floor must)."""
+        return np.array([0.0, self.C_reference[1], self.C_reference[2]])
 
     def state(self, x, nu: int = 0) -> np.ndarray:
         """The raw state (R, t, w[, phi]) at x in [0, 1] (reference units), shape (n, m)."""

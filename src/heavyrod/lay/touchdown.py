@@ -1,0 +1,141 @@
+"""The touchdown sea-floor model of ``heavyrod lay`` (issue 8): a free, moment-free lift-off point.
+
+A :class:`~heavyrod.lay.case.LayCase` with ``[seabed] model = "touchdown"`` becomes a
+:class:`~heavyrod.touchdown.TouchdownProblem` in units of the reference length ``Lref`` = the
+near-catenary suspended length of Eqs. (47)-(49) for the stern angle (``Lref = D/a2``; it does not
+depend on the unknown suspended length), force scale ``w Lref``; so ``epsilon_reference`` equals the
+clamped model's epsilon.  The vessel clamp sits at the sea surface, ``lateral_offset`` across the route;
+the vessel input (``top_tension`` | ``horizontal_tension`` | ``layback``, at most one) defaults to the
+near-catenary top tension w Lref sqrt(1 + beta^2).  The numerical solution is returned as a
+:class:`~heavyrod.lay.result.LayResult` whose setup is the clamped rod of the suspended length found
+(scales: L = ell Lref), so the common summary and profile apply; arclengths are from the TDP.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import InputError
+from ..numeric.touchdown import TouchdownSolution, solve_touchdown
+from ..problem import SpecifiedRotation, SpecifiedTorque
+from ..scales import Scales
+from ..touchdown import TouchdownProblem
+from .case import LayCase
+from .catenary import NearCatenary
+from .result import LayResult
+from .setup import LaySetup
+
+__all__ = ["touchdown_problem", "analyse_touchdown", "sagbend_maximum"]
+
+_SAGBEND_POINTS = 4001
+
+
+def _reference(case: LayCase) -> tuple[NearCatenary, Scales]:
+    catenary = NearCatenary.from_stern_angle(case.vessel.stern_angle)
+    return catenary, Scales(length=catenary.length_for_depth(case.environment.water_depth),
+                            submerged_weight=case.submerged_weight)
+
+
+def touchdown_problem(case: LayCase) -> tuple[TouchdownProblem, Scales]:
+    """The dimensionless :class:`TouchdownProblem` of a lay case and its reference scales."""
+    vessel = case.vessel
+    for name in ("suspended_length", "top_clamp_position"):
+        if getattr(vessel, name) is not None:
+            raise InputError(f"vessel.{name}", getattr(vessel, name),
+                             "no such input with [seabed] model = 'touchdown' (the suspended length is found; "
+                             "give top_tension, horizontal_tension or layback instead)")
+    catenary, ref = _reference(case)
+    epsilon = ref.epsilon(case.bending_stiffness)
+    if vessel.clamp_torque is not None:
+        # Q / (w Lref^2) = 2 pi kappa eps^2 Tw_ref: the twist per reference length (heavyrod.touchdown)
+        twist = SpecifiedTorque(vessel.clamp_torque / ref.moment / (2.0 * math.pi * case.kappa * epsilon**2))
+    else:
+        twist = SpecifiedRotation(0.0 if vessel.clamp_rotation is None else vessel.clamp_rotation)
+    extra = {}
+    if vessel.touchdown_input is not None:
+        name, value = vessel.touchdown_input
+        extra[name] = value / (ref.length if name == "layback" else ref.force)
+    try:
+        problem = TouchdownProblem(epsilon=epsilon, clamp_height=catenary.a2, theta1=vessel.stern_angle,
+                                   psi1=vessel.yaw, lateral_offset=vessel.lateral_offset / ref.length,
+                                   twist=twist, kappa=case.kappa, sigma=case.sigma, **extra)
+    except InputError as exc:
+        key = {"psi1": "vessel.yaw", "theta1": "vessel.stern_angle"}.get(exc.parameter, f"vessel.{exc.parameter}")
+        value = getattr(vessel, key.split(".")[1], exc.value)
+        raise InputError(key, value, exc.expected) from None
+    return problem, ref
+
+
+def sagbend_maximum(solution: TouchdownSolution, points: int = _SAGBEND_POINTS) -> tuple[float, float] | None:
+    """(s, |M|) of the largest interior local maximum of the bending moment (own units of the
+    equivalent rod, s from the TDP), or None when |M| has no interior maximum.  The coarse maximum
+    is refined by three passes of re-sampling its neighbouring interval."""
+    s = np.linspace(0.0, 1.0, points)
+    M = np.linalg.norm(solution.bending_moment(s), axis=0)
+    inner = np.flatnonzero((M[1:-1] >= M[:-2]) & (M[1:-1] >= M[2:])) + 1
+    if inner.size == 0:
+        return None
+    i = inner[np.argmax(M[inner])]
+    lo, hi = s[i - 1], s[i + 1]
+    for _ in range(3):
+        s = np.linspace(lo, hi, 201)
+        M = np.linalg.norm(solution.bending_moment(s), axis=0)
+        i = int(np.argmax(M))
+        lo, hi = s[max(i - 1, 0)], s[min(i + 1, s.size - 1)]
+    return float(s[i]), float(M[i])
+
+
+def _extra(case: LayCase, problem: TouchdownProblem, ref: Scales, sol: TouchdownSolution,
+           scales: Scales) -> dict:
+    name, value = problem.vessel_input
+    out = {
+        "reference_length": ref.length,
+        "epsilon_reference": problem.epsilon,
+        "vessel_input": name if problem.vessel_input_given else "top_tension (near-catenary default)",
+        "vessel_input_value": value * (ref.length if name == "layback" else ref.force),
+        "reference_catenary_layback": problem.reference_catenary.layback * ref.length,
+        "tdp_position": sol.tdp_position * ref.length,
+        "tdp_reaction": float(sol.tdp_reaction[1]) * ref.force,
+        "tdp_lateral_reaction": float(sol.tdp_reaction[2]) * ref.force,
+        "tdp_moment": float(np.linalg.norm(sol.bending_moment(0.0))) * scales.moment,
+        "vessel_clamp_moment": float(np.linalg.norm(sol.bending_moment(1.0))) * scales.moment,
+        "max_sagbend_moment": None, "max_sagbend_moment_position": None, "max_sagbend_strain": None,
+    }
+    peak = sagbend_maximum(sol)
+    if peak is not None:
+        s_peak, M_peak = peak
+        curvature = float(np.linalg.norm(sol.derivative(s_peak, 2))) / scales.length
+        out.update(max_sagbend_moment=M_peak * scales.moment, max_sagbend_moment_position=s_peak * scales.length,
+                   max_sagbend_strain=curvature * case.section.strain_diameter / 2.0)
+    if sol.touchdown_checks is not None:
+        out["tdp_curvature_residual"] = sol.touchdown_checks.tdp_curvature
+    return out
+
+
+def analyse_touchdown(case: LayCase, method: str | None = None, **solver_options) -> LayResult:
+    """Solve a lay case with the touchdown model -> :class:`LayResult` (``model = "touchdown"``).
+
+    ``method``: "auto" or "numeric" (both: the numerical solution of
+    :func:`heavyrod.numeric.touchdown.solve_touchdown`, which starts from the planar matched asymptotic
+    composite); ``solver_options`` go to that function (``tol``, ``max_nodes``).  The summary adds the
+    TDP place along the route (``tdp_position`` [m], from the reference catenary's TDP, negative = away
+    from the vessel), the sagbend maximum (``max_sagbend_moment`` [N m], its arclength from the TDP
+    ``max_sagbend_moment_position`` [m], ``max_sagbend_strain``), the vessel clamp moment, the point
+    reaction of the sea floor at the TDP [N], the reference length and ``epsilon_reference``.
+    """
+    method = case.analysis.method if method is None else method
+    if method not in ("auto", "numeric"):
+        raise InputError("analysis.method", method, "'auto' or 'numeric' with [seabed] model = 'touchdown' "
+                         "(the touchdown asymptotics serve as the starting guess and in docs/touchdown.md)")
+    problem, ref = touchdown_problem(case)
+    sol = solve_touchdown(problem, **solver_options)
+    catenary, _ = _reference(case)
+    scales = Scales(length=sol.suspended_length * ref.length, submerged_weight=ref.submerged_weight)
+    setup = LaySetup(problem=sol.problem, scales=scales, catenary=catenary,
+                     near_catenary=not problem.vessel_input_given)
+    extra = _extra(case, problem, ref, sol, scales) if sol.result.sol is not None else {}
+    note = ("numeric touchdown solver (free lift-off, suspended length found), started from the planar "
+            "matched asymptotic composite")
+    return LayResult(case=case, setup=setup, solution=sol, method="numeric", method_note=note,
+                     model="touchdown", extra=extra)
