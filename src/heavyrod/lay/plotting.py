@@ -7,6 +7,8 @@ from __future__ import annotations
 import io
 import os
 
+import numpy as np
+
 from ..io import write_bytes_atomic
 from .result import LayResult
 
@@ -28,6 +30,10 @@ def lay_figure(result: LayResult):
     side.set_aspect("equal", adjustable="datalim")
     top.plot(prof["x"], prof["z"], "C0")
     top.set(xlabel="x along route [m]", ylabel="z across [m]", title="Top view")
+    if prof["z"].size:  # a planar line: show z = 0 flat rather than round-off magnified
+        half = max(0.55 * np.ptp(prof["z"]), 0.02 * np.ptp(prof["x"]), 1e-3)
+        middle = 0.5 * (prof["z"].max() + prof["z"].min())
+        top.set_ylim(middle - half, middle + half)
     tension.plot(prof["s"], prof["effective_tension"] / 1e3, "C0", label="effective")
     tension.plot(prof["s"], prof["wall_tension"] / 1e3, "C1--", label="wall (true)")
     tension.axhline(0.0, color="0.6", lw=0.8)
