@@ -1,0 +1,184 @@
+"""The touchdown (free lift-off) problem: validation, the numerical solution's free-boundary conditions,
+the catenary limit, symmetries, the sagbend maximum, refinement and forced failure (issue 8)."""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from heavyrod import ConvergenceError, InputError, SpecifiedRotation, SpecifiedTorque, Status, check_solution
+from heavyrod.numeric.touchdown import solve_touchdown
+from heavyrod.touchdown import TouchdownProblem
+
+THETA1 = math.radians(80.0)
+BETA = 1.0 / math.tan(THETA1)                 # Eq. (48)_2 in units of the near-catenary length
+A2 = math.hypot(1.0, BETA) - BETA             # Eq. (48)_3
+
+
+def problem(eps=0.005, **kw) -> TouchdownProblem:
+    return TouchdownProblem(epsilon=eps, clamp_height=A2, theta1=THETA1, **kw)
+
+
+@pytest.mark.parametrize("kw, name", [
+    (dict(epsilon=0.0), "epsilon"), (dict(epsilon=float("nan")), "epsilon"), (dict(clamp_height=-1.0), "clamp_height"),
+    (dict(theta1=0.0), "theta1"), (dict(theta1=math.pi / 2), "theta1"), (dict(psi1=2.0), "psi1"),
+    (dict(sigma=1.0), "sigma"), (dict(kappa=0.0), "kappa"), (dict(top_tension=1.2, layback=0.5), "layback"),
+    (dict(top_tension=0.1), "top_tension"), (dict(horizontal_tension=-1.0), "horizontal_tension"),
+    (dict(layback=0.0), "layback"), (dict(twist="free"), "twist"), (dict(lateral_offset=float("inf")), "lateral_offset"),
+])
+def test_bad_input_names_the_parameter(kw, name):
+    args = dict(epsilon=0.01, clamp_height=A2, theta1=THETA1) | kw
+    with pytest.raises(InputError) as info:
+        TouchdownProblem(**args)
+    assert info.value.parameter == name
+
+
+def test_default_vessel_input_is_the_near_catenary_top_tension():
+    name, value = problem().vessel_input
+    assert name == "top_tension"
+    assert_allclose(value, math.hypot(1.0, BETA), rtol=1e-14)          # w L sqrt(1 + beta^2), Eq. (47)
+    assert_allclose(problem().A1, [BETA * math.asinh(1 / BETA), A2, 0.0], rtol=1e-14)
+
+
+@pytest.mark.parametrize("kw", [{}, dict(top_tension=1.2), dict(horizontal_tension=0.3), dict(layback=0.5)])
+def test_free_boundary_conditions_and_vessel_input_hold(kw):
+    p = problem(**kw)
+    sol = solve_touchdown(p)
+    assert sol.converged, sol.message
+    assert sol.diagnostics.checks.max < 1e-7
+    R0, t0, u0 = (sol.derivative(0.0, k) for k in (0, 1, 2))
+    assert_allclose(R0, 0.0, atol=1e-12)                                # the equivalent rod starts at the TDP
+    assert abs(sol.state(0.0)[1, 0]) < 1e-12                            # Y(0) = 0: on the sea floor
+    assert_allclose(t0, [1, 0, 0], atol=1e-12)                          # tangent B0 = i
+    assert np.linalg.norm(u0) < 1e-9 and np.linalg.norm(sol.bending_moment(0.0)) < 1e-12  # moment-free
+    assert_allclose(sol.state(1.0)[0:3, 0], p.A1, atol=1e-10)
+    assert_allclose(sol.derivative(1.0, 1), p.B1, atol=1e-10)
+    ell = sol.suspended_length
+    name, value = p.vessel_input
+    measured = {"top_tension": float(sol.tension(1.0)[0]) * ell,      # Eq. (12), w L -> w Lref
+                "horizontal_tension": float(sol.effective_tension(0.0)[0]) * ell,
+                "layback": sol.layback}[name]
+    assert_allclose(measured, value, rtol=1e-9)
+    assert sol.tdp_reaction[1] > 0                                      # the floor pushes up at the TDP
+
+
+def test_equivalent_clamped_problem_reproduces_the_solution():
+    """The clamped solver, given the touchdown solution's length and TDP, finds the same rod."""
+    from heavyrod.numeric import solve
+
+    sol = solve_touchdown(problem(0.01, lateral_offset=0.03, psi1=0.1))
+    clamped = solve(sol.problem)
+    assert clamped.converged
+    s = np.linspace(0, 1, 201)
+    assert_allclose(clamped.position(s), sol.position(s), atol=1e-7)
+    assert_allclose(clamped.C, sol.C, atol=1e-7)
+    assert_allclose(clamped.total_twist, sol.total_twist, atol=1e-6)
+
+
+def test_tends_to_the_catenary_as_epsilon_vanishes():
+    """Reference: the catenary of Eq. (47) with the stern angle, written out here.  Errors are O(eps)
+    (the TDP shift sqrt(EI/H)), the tensions O(eps^2)."""
+    epsilons, shape_err, tension_err = [1e-2, 3e-3, 1e-3, 3e-4], [], []
+    for eps in epsilons:
+        sol = solve_touchdown(problem(eps))
+        assert sol.converged
+        ell = sol.suspended_length
+        s = np.linspace(0.0, 1.0, 401)
+        R = sol.state(s)[0:3]
+        S = ell * s - eps / math.sqrt(BETA)                             # arclength from the catenary vertex
+        X = BETA * np.arcsinh(np.clip(S, 0, None) / BETA)
+        Y = np.hypot(BETA, np.clip(S, 0, None)) - BETA
+        shape_err.append(max(np.max(np.abs(R[0] - X)), np.max(np.abs(R[1] - Y)), abs(ell - 1.0)))
+        tension_err.append(max(abs(sol.horizontal_tension - BETA),
+                               abs(float(sol.effective_tension(1.0)[0]) * ell - math.hypot(1, BETA))))
+    assert shape_err[-1] < 2e-3
+    slope_shape = np.polyfit(np.log(epsilons), np.log([e + 1e-30 for e in shape_err]), 1)[0]
+    assert slope_shape > 0.9, slope_shape
+    assert max(tension_err) < 1e-3
+
+
+def test_catenary_limit_with_a_given_horizontal_tension():
+    """H given: top tension -> sqrt(H^2 + u^2), u = sqrt(d (2H + d)) (Eq. 47); clamp moment O(eps)."""
+    H = 0.3
+    u = math.sqrt(A2 * (2 * H + A2))
+    errs = []
+    for eps in (2e-3, 5e-4):
+        sol = solve_touchdown(problem(eps, horizontal_tension=H))
+        assert sol.converged
+        errs.append(abs(float(sol.effective_tension(1.0)[0]) * sol.suspended_length - math.hypot(H, u)))
+    assert errs[1] < errs[0] < 0.02
+
+
+def test_planar_symmetry():
+    sol = solve_touchdown(problem(0.005))
+    s = np.linspace(0, 1, 301)
+    for nu in (0, 1, 2):
+        assert np.max(np.abs(sol.derivative(s, nu)[2])) < 1e-12
+    assert abs(sol.total_twist) < 1e-12 and abs(sol.C[2]) < 1e-12
+
+
+def test_mirror_symmetry():
+    """a3 -> -a3, psi1 -> -psi1 mirrors z and flips Tw (phi1 = 0)."""
+    a = solve_touchdown(problem(0.005, lateral_offset=0.04, psi1=0.15))
+    b = solve_touchdown(problem(0.005, lateral_offset=-0.04, psi1=-0.15))
+    assert a.converged and b.converged and abs(a.total_twist) > 1e-4
+    s = np.linspace(0, 1, 201)
+    Ra, Rb = a.position(s), b.position(s)
+    assert_allclose(Rb[:2], Ra[:2], atol=1e-9)
+    assert_allclose(Rb[2], -Ra[2], atol=1e-9)
+    assert_allclose(b.total_twist, -a.total_twist, atol=1e-8)
+    assert_allclose([b.suspended_length, b.tdp_position], [a.suspended_length, a.tdp_position], atol=1e-10)
+
+
+def test_specified_torque_matches_the_rotation_solution():
+    """Feeding the twisting moment of a rotation solution back as a torque gives the same rod."""
+    rot = solve_touchdown(problem(0.01, lateral_offset=0.04, twist=SpecifiedRotation(0.5)))
+    Tw_ref = rot.total_twist / rot.suspended_length
+    tor = solve_touchdown(problem(0.01, lateral_offset=0.04, twist=SpecifiedTorque(Tw_ref)))
+    assert tor.converged
+    assert_allclose(tor.total_twist, rot.total_twist, rtol=1e-7)
+    assert_allclose(tor.position(np.linspace(0, 1, 51)), rot.position(np.linspace(0, 1, 51)), atol=1e-8)
+    assert check_solution(tor).max < 1e-7
+
+
+def _sagbend(sol):
+    from heavyrod.lay.touchdown import sagbend_maximum
+
+    s, M = sagbend_maximum(sol)
+    return s * sol.suspended_length, M * sol.suspended_length**2          # reference units
+
+
+def test_sagbend_maximum_is_inside_the_span_and_converges_with_refinement():
+    coarse = solve_touchdown(problem(0.0035), tol=1e-5)
+    fine = solve_touchdown(problem(0.0035), tol=1e-10)
+    assert fine.diagnostics.n_nodes > coarse.diagnostics.n_nodes
+    (s_c, M_c), (s_f, M_f) = _sagbend(coarse), _sagbend(fine)
+    assert 0.0 < s_f < 0.2 * fine.suspended_length
+    assert_allclose(s_c, s_f, rtol=1e-3)
+    assert_allclose(M_c, M_f, rtol=1e-5)
+    # the moment at the TDP is zero, and the sagbend maximum beats the moment at either end
+    assert M_f > 10 * float(np.linalg.norm(fine.bending_moment(1.0))) * fine.suspended_length**2
+
+
+def test_small_epsilon_converges():
+    sol = solve_touchdown(problem(1e-4, lateral_offset=0.01))
+    assert sol.converged, sol.message
+    assert sol.diagnostics.checks.max < 1e-7
+
+
+def test_forced_failure_reports_status():
+    sol = solve_touchdown(problem(1e-3), max_nodes=20)
+    assert not sol.converged and sol.status is not Status.SUCCESS
+    assert sol.message
+    with pytest.raises(ConvergenceError):
+        solve_touchdown(problem(1e-3), max_nodes=20, throw=True)
+
+
+def test_problem_is_frozen_and_replaceable():
+    p = problem()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        p.epsilon = 1.0
+    assert dataclasses.replace(p, layback=0.5).vessel_input == ("layback", 0.5)
