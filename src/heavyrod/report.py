@@ -13,9 +13,20 @@ from typing import Any
 import numpy as np
 
 from .config import problem_to_mapping
+from .errors import HeavyrodError
 from .solution import RodSolution, sample_grid
 
-__all__ = ["solution_document", "solution_scalars", "compare_solutions", "clamp_moments", "end_tensions"]
+__all__ = ["solution_document", "solution_scalars", "compare_solutions", "clamp_moments", "end_tensions",
+           "evaluable"]
+
+
+def evaluable(sol: RodSolution) -> bool:
+    """Whether the solution has a shape to evaluate: a failed numerical solve may have none, an
+    asymptotic solution without C0 neither (their ``derivative`` raises)."""
+    try:
+        return bool(np.all(np.isfinite(sol.derivative(np.array([0.0, 1.0]), 0))))
+    except (ValueError, HeavyrodError):
+        return False
 
 
 def clamp_moments(sol: RodSolution) -> np.ndarray:
@@ -29,14 +40,28 @@ def end_tensions(sol: RodSolution) -> tuple[np.ndarray, np.ndarray]:
     return sol.tension(ends), sol.effective_tension(ends)
 
 
+def _vector(sol: RodSolution, name: str) -> np.ndarray | None:
+    """The constant vector ``sol.<name>`` (C, or C0/C1 of Eq. 14_2 for the asymptotic method), or None
+    when the solution has none (a method without C0, or an asymptotic solution that does not exist)."""
+    try:
+        value = getattr(sol, name, None)
+    except HeavyrodError:
+        return None
+    return None if value is None else np.asarray(value, float)
+
+
 def _asymptotic_constants(sol: RodSolution) -> dict[str, Any]:
     """C0 and C1 of Eq. (14)_2 when the solution is a matched asymptotic one."""
-    out = {}
-    for name in ("C0", "C1"):
-        value = getattr(sol, name, None)
-        if value is not None:
-            out[name] = np.asarray(value, float)
-    return out
+    if not hasattr(type(sol), "C0"):
+        return {}
+    return {name: _vector(sol, name) for name in ("C0", "C1")}
+
+
+def _checks(sol: RodSolution) -> dict[str, Any]:
+    """The independent a-posteriori checks as a dict (all None when the solve produced none)."""
+    checks = sol.diagnostics.checks
+    names = ("max_residual", "bc_residual", "unit_tangent_error", "twist_residual", "n_points")
+    return {k: (None if checks is None else getattr(checks, k)) for k in names}
 
 
 def _peak_moment(sol: RodSolution) -> tuple[float, float]:
@@ -45,6 +70,11 @@ def _peak_moment(sol: RodSolution) -> tuple[float, float]:
     m = np.linalg.norm(sol.bending_moment(s), axis=0)
     k = int(np.argmax(m)) if np.all(np.isfinite(m)) else 0
     return float(m[k]), float(s[k])
+
+
+_SHAPE_KEYS = ("end_tension", "end_effective_tension", "clamp_moment_start", "clamp_moment_end",
+               "clamp_moment_magnitude", "max_bending_moment", "max_bending_moment_position", "R", "tension",
+               "effective_tension", "bending_moment")
 
 
 def solution_document(sol: RodSolution, points: int = 201) -> dict:
@@ -60,52 +90,49 @@ def solution_document(sol: RodSolution, points: int = 201) -> dict:
     ``max_bending_moment`` and its position ``max_bending_moment_position``; the input ``problem``
     echoed as a case-file mapping; on ``points`` uniform points: ``s`` ([N]), ``R`` ([N][3]),
     ``tension``, ``effective_tension`` ([N]) and ``bending_moment`` ([N][3]).  The asymptotic method
-    adds ``C0`` and ``C1``.
+    adds ``C0`` and ``C1``.  A solution without a shape to evaluate (a failed solve) has ``null`` for
+    every shape-dependent key.
     """
     from . import __version__  # here, not at module level: heavyrod/__init__ may import this module
 
     points = int(points)
     s = np.linspace(0.0, 1.0, points)
     diag = sol.diagnostics
-    checks = diag.checks
-    tension, effective = end_tensions(sol)
-    moments = clamp_moments(sol)
-    peak, peak_at = _peak_moment(sol)
+    checks = _checks(sol)
     doc: dict[str, Any] = {
         "heavyrod_version": __version__,
         "converged": bool(sol.success),
         "status": sol.status.name,
         "message": sol.message,
         "method": sol.method,
-        "C": np.asarray(sol.C, float),
+        "C": _vector(sol, "C"),
         **_asymptotic_constants(sol),
         "total_twist": float(sol.total_twist),
         "total_twist_angle": 2.0 * math.pi * float(sol.total_twist),
         "twisting_moment": float(sol.twisting_moment),
-        "max_residual": checks.max_residual,
-        "checks": {"max_residual": checks.max_residual, "bc_residual": checks.bc_residual,
-                   "unit_tangent_error": checks.unit_tangent_error,
-                   "twist_residual": checks.twist_residual, "n_points": checks.n_points},
+        "max_residual": checks["max_residual"],
+        "checks": checks,
         "error_estimate": diag.error_estimate,
         "iterations": diag.iterations,
         "n_nodes": diag.n_nodes,
         "solve_seconds": diag.solve_seconds,
         "notes": list(diag.notes),
-        "end_tension": tension,
-        "end_effective_tension": effective,
-        "clamp_moment_start": moments[0],
-        "clamp_moment_end": moments[1],
-        "clamp_moment_magnitude": np.linalg.norm(moments, axis=1),
-        "max_bending_moment": peak,
-        "max_bending_moment_position": peak_at,
         "problem": problem_to_mapping(sol.problem)["problem"],
         "points": points,
         "s": s,
-        "R": sol.position(s).T,
-        "tension": sol.tension(s),
-        "effective_tension": sol.effective_tension(s),
-        "bending_moment": sol.bending_moment(s).T,
     }
+    if evaluable(sol):
+        tension, effective = end_tensions(sol)
+        moments = clamp_moments(sol)
+        peak, peak_at = _peak_moment(sol)
+        doc.update({"end_tension": tension, "end_effective_tension": effective,
+                    "clamp_moment_start": moments[0], "clamp_moment_end": moments[1],
+                    "clamp_moment_magnitude": np.linalg.norm(moments, axis=1),
+                    "max_bending_moment": peak, "max_bending_moment_position": peak_at,
+                    "R": sol.position(s).T, "tension": sol.tension(s),
+                    "effective_tension": sol.effective_tension(s), "bending_moment": sol.bending_moment(s).T})
+    else:
+        doc.update(dict.fromkeys(_SHAPE_KEYS))
     return doc
 
 
@@ -120,31 +147,31 @@ def solution_scalars(sol: RodSolution) -> dict[str, Any]:
     scalars or None.
     """
     diag = sol.diagnostics
-    tension, effective = end_tensions(sol)
-    moments = np.linalg.norm(clamp_moments(sol), axis=1)
-    peak, peak_at = _peak_moment(sol)
     out: dict[str, Any] = {"converged": bool(sol.success), "status": sol.status.name,
                            "message": sol.message, "method": sol.method}
-    vectors = {"C": np.asarray(sol.C, float), **_asymptotic_constants(sol)}
+    vectors = {"C": _vector(sol, "C"), **_asymptotic_constants(sol)}
     for name, vec in vectors.items():
-        out.update({f"{name}_{axis}": float(v) for axis, v in zip("xyz", vec)})
+        out.update({f"{name}_{axis}": (None if vec is None else float(v))
+                    for axis, v in zip("xyz", (None,) * 3 if vec is None else vec)})
     out.update({
         "total_twist": float(sol.total_twist),
         "total_twist_angle": 2.0 * math.pi * float(sol.total_twist),
         "twisting_moment": float(sol.twisting_moment),
-        "max_residual": diag.checks.max_residual,
-        "bc_residual": diag.checks.bc_residual,
-        "unit_tangent_error": diag.checks.unit_tangent_error,
-        "twist_residual": diag.checks.twist_residual,
+        **{k: v for k, v in _checks(sol).items() if k != "n_points"},
         "error_estimate": diag.error_estimate,
         "iterations": diag.iterations,
         "n_nodes": diag.n_nodes,
         "solve_seconds": diag.solve_seconds,
-        "tension_start": float(tension[0]), "tension_end": float(tension[1]),
-        "effective_tension_start": float(effective[0]), "effective_tension_end": float(effective[1]),
-        "clamp_moment_start": float(moments[0]), "clamp_moment_end": float(moments[1]),
-        "max_bending_moment": peak, "max_bending_moment_position": peak_at,
     })
+    shape_keys = ("tension_start", "tension_end", "effective_tension_start", "effective_tension_end",
+                  "clamp_moment_start", "clamp_moment_end", "max_bending_moment", "max_bending_moment_position")
+    if evaluable(sol):
+        tension, effective = end_tensions(sol)
+        moments = np.linalg.norm(clamp_moments(sol), axis=1)
+        values = (*tension, *effective, *moments, *_peak_moment(sol))
+        out.update({k: float(v) for k, v in zip(shape_keys, values)})
+    else:
+        out.update(dict.fromkeys(shape_keys))
     return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in out.items()}
 
 
@@ -158,19 +185,22 @@ def compare_solutions(reference: RodSolution, other: RodSolution) -> dict[str, A
     (Tw_ref - Tw_other) and ``clamp_moment_start_difference`` / ``clamp_moment_end_difference``
     (|M_ref - M_other| at s = 0, 1).
     """
-    s = sample_grid(reference.problem.epsilon, n=2001, n_layer=200)
-    dist = np.linalg.norm(reference.position(s) - other.position(s), axis=0)
-    k = int(np.nanargmax(dist)) if np.any(np.isfinite(dist)) else 0
-    dM = np.linalg.norm(clamp_moments(reference) - clamp_moments(other), axis=1)
-    C_ref = np.asarray(reference.C, float)
-    C0 = getattr(other, "C0", None)
-    differences = {
-        "max_position_error": float(dist[k]), "max_position_error_at": float(s[k]),
-        "C_error": float(np.linalg.norm(C_ref - np.asarray(other.C, float))),
-        "C0_error": None if C0 is None else float(np.linalg.norm(C_ref - np.asarray(C0, float))),
+    differences: dict[str, Any] = dict.fromkeys(("max_position_error", "max_position_error_at",
+                                                  "clamp_moment_start_difference", "clamp_moment_end_difference"))
+    if evaluable(reference) and evaluable(other):
+        s = sample_grid(reference.problem.epsilon, n=2001, n_layer=200)
+        dist = np.linalg.norm(reference.position(s) - other.position(s), axis=0)
+        k = int(np.argmax(dist))
+        dM = np.linalg.norm(clamp_moments(reference) - clamp_moments(other), axis=1)
+        differences.update({"max_position_error": float(dist[k]), "max_position_error_at": float(s[k]),
+                            "clamp_moment_start_difference": float(dM[0]),
+                            "clamp_moment_end_difference": float(dM[1])})
+    C_ref, C_other, C0 = _vector(reference, "C"), _vector(other, "C"), _vector(other, "C0")
+    differences.update({
+        "C_error": None if C_ref is None or C_other is None else float(np.linalg.norm(C_ref - C_other)),
+        "C0_error": None if C_ref is None or C0 is None else float(np.linalg.norm(C_ref - C0)),
         "total_twist_difference": float(reference.total_twist - other.total_twist),
-        "clamp_moment_start_difference": float(dM[0]), "clamp_moment_end_difference": float(dM[1]),
-    }
+    })
     return {"converged": bool(reference.success and other.success),
             "problem": problem_to_mapping(reference.problem)["problem"],
             reference.method: solution_scalars(reference), other.method: solution_scalars(other),

@@ -101,18 +101,23 @@ def _fmt(x) -> str:
     return "n/a" if x is None else f"{x:.6g}"
 
 
+def _pair(values) -> tuple[str, str]:
+    return ("n/a", "n/a") if values is None else (_fmt(values[0]), _fmt(values[1]))
+
+
 def _summary(doc: dict) -> str:
-    C = ", ".join(f"{c:.8g}" for c in doc["C"])
+    C = "n/a" if doc["C"] is None else "[" + ", ".join(f"{c:.8g}" for c in doc["C"]) + "]"
     state = "converged" if doc["converged"] else "NOT converged"
+    T0, T1 = _pair(doc["end_tension"])
+    M0, M1 = _pair(doc["clamp_moment_magnitude"])
     lines = [f"heavyrod solve: {doc['method']}, {state} ({doc['status']}) in {doc['solve_seconds']:.3g} s"
              + (f", {doc['n_nodes']} nodes, {doc['iterations']} iterations" if doc["n_nodes"] else ""),
              f"  {doc['message']}",
-             f"  C = [{C}]",
+             f"  C = {C}",
              f"  Tw = {doc['total_twist']:.8g}   2 pi Tw = {doc['total_twist_angle']:.8g}   "
              f"Q = {doc['twisting_moment']:.6g}",
-             f"  tension T(0) = {doc['end_tension'][0]:.6g}   T(1) = {doc['end_tension'][1]:.6g}",
-             f"  clamp moments |M(0)| = {doc['clamp_moment_magnitude'][0]:.6g}   "
-             f"|M(1)| = {doc['clamp_moment_magnitude'][1]:.6g}",
+             f"  tension T(0) = {T0}   T(1) = {T1}",
+             f"  clamp moments |M(0)| = {M0}   |M(1)| = {M1}",
              f"  max residual of Eq. (13) = {_fmt(doc['max_residual'])}   "
              f"error estimate = {_fmt(doc['error_estimate'])}"]
     return "\n".join(lines)
