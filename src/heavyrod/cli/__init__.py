@@ -4,6 +4,7 @@ from __future__ import annotations
 from . import lay  # noqa: F401
 from . import paper  # noqa: F401
 from . import solve  # noqa: F401
+from . import sweep  # noqa: F401
 from .app import app
 
 __all__ = ["app", "main"]

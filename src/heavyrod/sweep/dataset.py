@@ -13,8 +13,6 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import os
-import tempfile
-from pathlib import Path
 from typing import Mapping
 
 import numpy as np
@@ -105,23 +103,14 @@ def build_dataset(spec: SweepSpec, records: Mapping[str, PointRecord], *, create
     return xr.Dataset(data_vars=data, coords=_coordinates(spec), attrs=attrs)
 
 
-def _atomic(path: str | os.PathLike, write) -> None:
-    """Call ``write(tmp_path)`` then rename over ``path``: a complete file or none."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def write_netcdf(ds, path: str | os.PathLike) -> None:
-    """NetCDF-4 (engine h5netcdf), written atomically."""
-    _atomic(path, lambda tmp: ds.to_netcdf(tmp, engine="h5netcdf"))
+    """NetCDF-4 (engine h5netcdf), written atomically (temporary file + rename)."""
+    import dask
+    from ..io import write_bytes_atomic
+    # the data are numpy arrays: keep xarray from taking a lock on an active Dask cluster
+    with dask.config.set(scheduler="synchronous"):
+        data = bytes(ds.to_netcdf(engine="h5netcdf"))
+    write_bytes_atomic(path, data)
 
 
 def write_csv(ds, path: str | os.PathLike) -> None:

@@ -6,8 +6,10 @@ A sweep file (TOML, parsed with :mod:`tomllib`: data only)::
     kind = "lay"                     # "lay" (heavyrod.lay.LayCase) or "problem" (heavyrod solve schema);
                                      #   inferred from the base when omitted ([pipe]/[cable] -> lay)
     base = "../lay/pipe.toml"        # the base case file, relative to this file; or an inline [base] table
-    warm_start = true                # solve each chunk in order, each point starting from its neighbour
-    chunk_size = 10                  # points per task along the last axis (default: the whole axis)
+    warm_start = false               # true: each point of a chunk starts from its neighbour's solution
+                                     #   (default false: the solvers' own start, the asymptotic
+                                     #   composite, measured as fast or faster; docs/sweeps.md)
+    chunk_size = 10                  # points per task, a run along the last axis (default 10)
     invalid_points = "error"         # a point whose case cannot be built: "error" (before any work,
                                      #   the default) or "record" (status INVALID_INPUT, the sweep goes on)
 
@@ -115,7 +117,7 @@ class SweepSpec:
     kind: str
     base: dict
     dimensions: tuple[Dimension, ...]
-    warm_start: bool = True
+    warm_start: bool = False
     chunk_size: int | None = None
     invalid_points: str = "error"
     source_text: str = ""
@@ -243,7 +245,7 @@ def _range_values(key: str, spec: dict) -> list:
             ends.append(float(v))
         elif isinstance(v, str) and (q := _parse_quantity(v)) is not None:
             if unit is None:
-                unit = f"{q.units:~}" if not q.dimensionless else None
+                unit = None if q.unitless else f"{q.units:~}"
                 if unit is None:
                     ends.append(float(q.magnitude))
                     continue
@@ -373,7 +375,7 @@ def spec_from_mapping(mapping: dict, *, base_dir: str | os.PathLike | None = Non
     kind = sweep.get("kind", infer_kind(base))
     if kind not in KINDS:
         raise InputError("sweep.kind", kind, f"one of {', '.join(KINDS)}")
-    warm = _option(sweep, "warm_start", True, lambda v: isinstance(v, bool), "true or false")
+    warm = _option(sweep, "warm_start", False, lambda v: isinstance(v, bool), "true or false")
     chunk = _option(sweep, "chunk_size", None,
                     lambda v: v is None or (isinstance(v, int) and not isinstance(v, bool) and v >= 1),
                     "an integer >= 1")
