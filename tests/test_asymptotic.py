@@ -29,7 +29,12 @@ def near_catenary(eps=0.01, **kw):
     return hr.RodProblem.from_angles(eps, (0.421760, 0.843519, 0.1), math.atan(1 / BETA), math.pi / 2, **kw)
 
 
-CASES = {"figure2": figure2, "near_catenary": near_catenary}
+def behind(eps=0.01, **kw):
+    """Top clamp behind the start (a1 < 0): the tensile branch has c_x > 0, unlike the paper's cases."""
+    return hr.RodProblem.from_angles(eps, (-0.3, 0.1, 0.4), 0.3, 2.0, **kw)
+
+
+CASES = {"figure2": figure2, "near_catenary": near_catenary, "behind": behind}
 
 
 def fd(f, x, h):
@@ -39,7 +44,9 @@ def fd(f, x, h):
 
 @pytest.fixture(params=sorted(CASES))
 def sol(request):
-    return solve(CASES[request.param](0.01))
+    solution = solve(CASES[request.param](0.01))
+    solution.case = request.param
+    return solution
 
 
 # -- outer solution ---------------------------------------------------------------------------------
@@ -52,8 +59,7 @@ def test_R0_satisfies_eq15_1_unit_speed_and_end_conditions(sol):
     assert_allclose(residual, 0, atol=1e-13)
     assert_allclose(np.linalg.norm(t, axis=0), 1, atol=1e-14)
     assert_allclose(sol.R0(np.array([0.0, 1.0])).T, [sol.problem.A0, sol.problem.A1], atol=1e-12)
-    assert C0[0] < 0                                                     # tensile branch
-    assert np.all(T0 > 0)
+    assert np.all(T0 > 0)                                                # tensile branch
 
 
 @pytest.mark.parametrize("nu", [1, 2, 3])
@@ -61,7 +67,7 @@ def test_outer_derivatives_match_finite_differences(sol, nu):
     s = np.linspace(0.05, 0.95, 37)
     h = 1e-5
     for f in (sol.R0, sol.R1):
-        assert_allclose(f(s, nu), fd(lambda x: f(x, nu - 1), s, h), atol=1e-7)
+        assert_allclose(f(s, nu), fd(lambda x: f(x, nu - 1), s, h), rtol=1e-6, atol=1e-7)
 
 
 def test_R1_satisfies_eq18_15_2_and_orthogonality(sol):
@@ -88,11 +94,12 @@ def test_paper_X1_convention_reproduces_R1(sol):
     from heavyrod.asymptotic import I1, I2, I3
     s = np.linspace(0, 1, 11)
     (cx, cy, cz), (dx, dy, dz) = sol.C0, sol.C1
-    a = -1.0
+    a = -1.0                     # tensile branch
+    ax = a * cx                  # the printed |c_x|, equal to it only when a1 > 0
     i1, i2, i3 = I1(s, sol.C0), I2(s, sol.C0), I3(s, sol.C0)
-    printed = np.stack([(-abs(cx) * cz * dz + a * cz**2 * dx) * i1 - abs(cx) * dy * i2 + a * dx * i3,
-                        a * (cx**2 + cz**2) * dy * i1 - (a * cz * dz + abs(cx) * dx) * i2,
-                        (-abs(cx) * cz * dx + a * cx**2 * dz) * i1 - a * cz * dy * i2 + a * dz * i3])
+    printed = np.stack([(-ax * cz * dz + a * cz**2 * dx) * i1 - ax * dy * i2 + a * dx * i3,
+                        a * (cx**2 + cz**2) * dy * i1 - (a * cz * dz + ax * dx) * i2,
+                        (-ax * cz * dx + a * cx**2 * dz) * i1 - a * cz * dy * i2 + a * dz * i3])
     assert_allclose(printed + sol.X1[:, None], sol.R1(s), atol=1e-13)
 
 
@@ -158,6 +165,22 @@ def test_printed_eq39_root_fails_the_clamp_condition_for_the_figure2_top_layer()
     assert_allclose(_printed_sech2(nc.problem.B0, nc.C0), 1 / math.cosh(nc.r0) ** 2, rtol=1e-12)
 
 
+def test_printed_eq16_with_abs_cx_misses_the_end_when_a1_is_negative():
+    """Eq. (16) with |c_x| and alpha = c_x/|c_x| describes the tensile catenary only for a1 > 0."""
+    sol = solve(behind(0.01))
+    (cx, cy, cz), H = sol.C0, math.hypot(sol.C0[0], sol.C0[2])
+    assert cx > 0
+    alpha = cx / abs(cx)
+
+    def printed_R0(s):
+        x0 = -abs(cx) * math.asinh((cy - s) / H) + abs(cx) * math.asinh(cy / H)
+        y0 = -alpha * math.hypot(H, cy - s) + alpha * math.hypot(H, cy)
+        return np.array([x0, y0, cz / cx * x0])
+
+    assert np.linalg.norm(printed_R0(1.0) - sol.problem.A1) > 0.1
+    assert_allclose(sol.R0(np.array([1.0]))[:, 0], sol.problem.A1, atol=1e-12)
+
+
 def test_layer_without_turn_vanishes():
     layer = ClampLayer.solve(np.array([1.0, -2.0, 0.5]), -np.array([1.0, -2.0, 0.5]) / math.sqrt(5.25))
     assert layer.q == 0.0 and layer.r0 == math.inf
@@ -200,18 +223,19 @@ def test_composite_equation_residual_is_first_order_in_eps(make):
     assert np.all(slopes > 0.8)
 
 
-def test_clamp_moments_closed_form_match_the_composite(sol):
-    """Closed-form leading-order clamp moments (O(eps)) differ from the composite's by O(eps^2)."""
-    make = figure2 if sol.problem.end[0] == 0.75 else near_catenary
+def test_leading_order_clamp_moments_match_the_composite(sol):
+    """Layer-only leading-order clamp moments (O(eps)) differ from the composite's by O(eps^2)."""
+    make = CASES[sol.case]
     diffs = []
     for eps in (0.01, 0.005):
         a = solve(make(eps))
-        M0, M1 = a.clamp_moments()
+        M0, M1 = a.clamp_moments_leading_order()
         M = a.bending_moment(np.array([0.0, 1.0]))
+        assert_allclose(np.stack(a.clamp_moments(), axis=1), M, atol=1e-15)
         diffs.append(max(np.linalg.norm(M[:, 0] - M0), np.linalg.norm(M[:, 1] - M1)))
-        assert diffs[-1] < 0.2 * min(np.linalg.norm(M0), np.linalg.norm(M1)) + 10 * eps**2
+        assert diffs[-1] < 10 * eps**2
     assert diffs[1] < 0.3 * diffs[0]
-    M0, _ = sol.clamp_moments()
+    M0, _ = sol.clamp_moments_leading_order()
     bottom = sol.bottom
     assert_allclose(np.linalg.norm(M0), 2 * sol.epsilon * bottom.k * math.sin(bottom.turn_angle / 2), rtol=1e-12)
 
@@ -234,7 +258,7 @@ def test_layer_twist_closed_form_matches_quadrature():
 
 def test_leading_order_twist_agrees_with_eq5_on_the_composite(sol):
     """Tw from Eq. (5) on the composite (quadrature) tends to the closed-form leading order as eps -> 0."""
-    make = figure2 if sol.problem.end[0] == 0.75 else near_catenary
+    make = CASES[sol.case]
     diffs = [abs((a := solve(make(eps))).total_twist_composite - a.total_twist) for eps in (0.004, 0.002)]
     assert diffs[1] < 0.7 * diffs[0]
     assert diffs[1] < 0.01

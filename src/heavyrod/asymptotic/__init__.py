@@ -5,9 +5,9 @@ composite.  Entry point :func:`solve`; corrections to the printed formulas in do
 from .composite import common_bottom, common_top, composite
 from .inner import ClampLayer, LayerError, layer_twist
 from .matching import first_order_outer
-from .outer import I1, I2, I3, CatenaryError, OuterExpansion, catenary_constant
+from .outer import I1, I2, I3, CatenaryError, OuterExpansion, branch_sign, catenary_constant
 from .solution import AsymptoticSolution, solve
 
 __all__ = ["solve", "AsymptoticSolution", "OuterExpansion", "ClampLayer", "catenary_constant",
-           "first_order_outer", "composite", "common_bottom", "common_top", "layer_twist", "I1", "I2",
+           "branch_sign", "first_order_outer", "composite", "common_bottom", "common_top", "layer_twist", "I1", "I2",
            "I3", "CatenaryError", "LayerError"]

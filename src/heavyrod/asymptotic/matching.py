@@ -21,10 +21,10 @@ from .outer import OuterExpansion
 __all__ = ["first_order_outer"]
 
 
-def first_order_outer(A0, C0, bottom: ClampLayer, top: ClampLayer) -> OuterExpansion:
-    """The two-term outer expansion whose R1 satisfies Eqs. (43_2) and (44_2)."""
+def first_order_outer(A0, C0, alpha: float, bottom: ClampLayer, top: ClampLayer) -> OuterExpansion:
+    """The two-term outer expansion (branch sign ``alpha``) whose R1 satisfies Eqs. (43_2) and (44_2)."""
     R1_start = bottom.matching_shift
-    zero = OuterExpansion(A0=np.asarray(A0, float), C0=np.asarray(C0, float), C1=np.zeros(3),
+    zero = OuterExpansion(A0=np.asarray(A0, float), C0=np.asarray(C0, float), alpha=alpha, C1=np.zeros(3),
                           R1_start=R1_start)
     C1 = np.linalg.solve(zero.influence_matrix(), top.matching_shift - R1_start)
-    return OuterExpansion(A0=zero.A0, C0=zero.C0, C1=C1, R1_start=R1_start)
+    return OuterExpansion(A0=zero.A0, C0=zero.C0, alpha=alpha, C1=C1, R1_start=R1_start)

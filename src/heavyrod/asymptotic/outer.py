@@ -1,13 +1,17 @@
 """Outer expansion of Section 3.1: the 3-D catenary R0 (Eq. 16) and its O(epsilon) correction R1
 (Eqs. 18-19), with the O(1) matching equations A1 = R0(1) (Eq. 44_1) solved for C0.
 
-Notation (paper symbols in ASCII).  ``C0 = (c_x, c_y, c_z)``, ``alpha = sign(c_x)`` (-1 on the
-tensile branch, +1 on the compressive one), ``H = sqrt(c_x^2 + c_z^2)`` (the horizontal force),
+Notation (paper symbols in ASCII).  ``C0 = (c_x, c_y, c_z)``, ``alpha`` = -1 on the tensile branch and
++1 on the compressive one (the paper's ``alpha = c_x/|c_x|``, which is the branch sign only when
+a1 > 0), ``H = sqrt(c_x^2 + c_z^2)`` (the horizontal force),
 ``p = s - c_y`` and ``W = |s j - C0| = sqrt(H^2 + p^2)``.  From Eq. (15_1), ``T0 R0' = s j - C0`` with
 ``T0 = -alpha W``, so the outer tangent is ``R0' = -alpha (s j - C0) / W``.
 
 Conventions that differ from the printed text (see docs/corrections.md):
 
+* Eqs. (16) and (19) write ``|c_x|`` for ``alpha c_x``: equal only when a1 > 0.  With the end behind
+  the start (a1 < 0) the tensile branch has c_x > 0, and with a1 = 0 the paper's alpha is 0/0; here
+  alpha is the branch sign and ``|c_x|`` is replaced by ``alpha c_x`` throughout.
 * Eq. (16_3) reads ``z0 = (c_z/c_x) x0 + Z0``; it holds only for X0 = 0.  In general
   ``z0 = (c_z/c_x) (x0 - X0) + Z0``, i.e. (X0, Y0, Z0) = R0(0) = A0.
 * R1 is written with definite integrals from 0, ``R1(s) = R1(0) + K(s) - K(0)``, where ``K(s)`` is
@@ -23,7 +27,7 @@ import numpy as np
 
 from ..problem import Branch
 
-__all__ = ["CatenaryError", "catenary_constant", "OuterExpansion", "I1", "I2", "I3"]
+__all__ = ["CatenaryError", "catenary_constant", "branch_sign", "OuterExpansion", "I1", "I2", "I3"]
 
 _J = np.array([0.0, 1.0, 0.0])
 
@@ -49,6 +53,11 @@ def _solve_sinhc(ratio: float) -> float:
         if abs(step) <= 1e-15 * max(u, 1.0):
             break
     return u
+
+
+def branch_sign(branch: Branch) -> float:
+    """alpha: -1 on the tensile branch (T0 = W > 0), +1 on the compressive one (T0 = -W < 0)."""
+    return -1.0 if Branch(branch) is Branch.TENSILE else 1.0
 
 
 def catenary_constant(A0, A1, branch: Branch = Branch.TENSILE) -> np.ndarray:
@@ -117,19 +126,16 @@ class OuterExpansion:
     ----------
     A0 : R0(0), shape (3,) (Eq. 43_1; the paper's (X0, Y0, Z0)).
     C0 : O(1) constant vector, shape (3,).
+    alpha : branch sign, -1 tensile, +1 compressive (:func:`branch_sign`).
     C1 : O(epsilon) constant vector (d_x, d_y, d_z), shape (3,).
     R1_start : R1(0), shape (3,) (from Eq. 43_2).
     """
 
     A0: np.ndarray
     C0: np.ndarray
+    alpha: float
     C1: np.ndarray
     R1_start: np.ndarray
-
-    @property
-    def alpha(self) -> float:
-        """alpha = c_x/|c_x| (Eq. 16): -1 tensile, +1 compressive."""
-        return -1.0 if self.C0[0] < 0 else 1.0
 
     @property
     def H(self) -> float:
@@ -183,7 +189,7 @@ class OuterExpansion:
         c_x, _, c_z = self.C0
         d_x, d_y, d_z = self.C1
         i1, i2, i3 = I1(s, self.C0), I2(s, self.C0), I3(s, self.C0)
-        a, ax = self.alpha, abs(c_x)
+        a, ax = self.alpha, self.alpha * c_x          # the printed |c_x| is alpha c_x
         return np.stack([(-ax * c_z * d_z + a * c_z**2 * d_x) * i1 - ax * d_y * i2 + a * d_x * i3,
                          a * (c_x**2 + c_z**2) * d_y * i1 - (a * c_z * d_z + ax * d_x) * i2,
                          (-ax * c_z * d_x + a * c_x**2 * d_z) * i1 - a * c_z * d_y * i2 + a * d_z * i3])

@@ -20,7 +20,7 @@ from ..solution import Checks, Diagnostics, RodSolution, Status, check_solution,
 from .composite import common_bottom, common_top, composite
 from .inner import ClampLayer, LayerError, cross3, layer_twist
 from .matching import first_order_outer
-from .outer import CatenaryError, OuterExpansion, catenary_constant
+from .outer import CatenaryError, OuterExpansion, branch_sign, catenary_constant
 
 __all__ = ["AsymptoticSolution", "solve", "EPSILON_WARN", "LAYER_WIDTH_WARN", "VERTICAL_WARN"]
 
@@ -119,8 +119,8 @@ class AsymptoticSolution(RodSolution):
 
     @property
     def alpha(self) -> float:
-        """c_x/|c_x| (Eq. 16)."""
-        return -1.0 if self.C0[0] < 0 else 1.0
+        """Branch sign (-1 tensile, +1 compressive); the paper's c_x/|c_x| when a1 > 0 (Eq. 16)."""
+        return branch_sign(self.problem.branch)
 
     # Paper names of the layer constants (Eqs. 25, 35 at s = 0; Eqs. 38, 39 at s = 1).
     N = _layer_constant("bottom", "N", "N = alpha C0/|C0| (Eq. 25), the outer tangent at s = 0.")
@@ -149,7 +149,7 @@ class AsymptoticSolution(RodSolution):
     def R0(self, s, nu: int = 0) -> np.ndarray:
         """d^nu R0/ds^nu, the outer catenary (Eq. 16), shape (3, m)."""
         self._need_C0()
-        outer = self.outer_expansion or OuterExpansion(self.problem.A0, self._C0, np.zeros(3), np.zeros(3))
+        outer = self.outer_expansion or OuterExpansion(self.problem.A0, self._C0, self.alpha, np.zeros(3), np.zeros(3))
         return outer.R0(s, nu)
 
     def R1(self, s, nu: int = 0) -> np.ndarray:
@@ -201,9 +201,17 @@ class AsymptoticSolution(RodSolution):
 
     # -- derived results ------------------------------------------------------------------------------
     def clamp_moments(self) -> tuple[np.ndarray, np.ndarray]:
-        """Leading-order clamp bending moments (M(0), M(1)), each shape (3,), in closed form.
+        """Clamp bending moments (M(0), M(1)) of the composite, M = eps^2 R_c' x R_c'' (Eq. 7_5), each
+        shape (3,): closed form, O(eps) with error O(eps^2).  Includes the outer curvature, which the
+        layer-only :meth:`clamp_moments_leading_order` lacks (it matters where the layer turn is small)."""
+        self._need_composite()
+        M = self.bending_moment(np.array([0.0, 1.0]))
+        return M[:, 0], M[:, 1]
 
-        From M = eps^2 R' x R'' (Eq. 7_5) with R'' = O(1/eps) in the layers and Eq. (24) at the clamp:
+    def clamp_moments_leading_order(self) -> tuple[np.ndarray, np.ndarray]:
+        """Leading-order clamp moments from the layers alone, each shape (3,).
+
+        From M = eps^2 R' x R'' with R'' = O(1/eps) in the layers and Eq. (24) at the clamp:
         M(0) = eps D0 = eps |C0| rho_inf e_eta and M(1) = -eps |j - C0| sigma_inf e_gamma; the magnitudes
         are 2 eps sqrt(tension at the clamp) sin(phi_0/2), phi_0 the layer's turn angle.
         """
@@ -303,5 +311,5 @@ def solve(problem: RodProblem, **options) -> AsymptoticSolution:
                      "is singular")
     notes.append("clamp-layer constants from the corrected Eqs. (35)/(39): sech^2 r = (1 - tau0.N)/2 "
                  "(docs/corrections.md)")
-    outer = first_order_outer(problem.A0, C0, bottom, top)
+    outer = first_order_outer(problem.A0, C0, branch_sign(problem.branch), bottom, top)
     return AsymptoticSolution(problem, outer, bottom, top, C0, Status.ASYMPTOTIC, "", tuple(notes))
