@@ -199,3 +199,19 @@ def test_shipped_examples_run(name):
     assert all(np.all(np.isfinite(v)) for v in profile.values())
     assert_allclose(profile["s"][[0, -1]], [0.0, L])
     assert summary["max_bending_moment"] >= max(summary["bottom_clamp_moment"], summary["top_clamp_moment"])
+
+
+def test_near_catenary_clamp_moments_tend_to_ei_times_the_catenary_curvature():
+    """With the ends on the catenary no clamp layer forms: M -> EI c/(c^2 + s^2), c = beta L (Eq. 47),
+    i.e. EI/(beta L) at the sea floor and EI beta/((1 + beta^2) L) at the vessel, to O(epsilon)."""
+    beta = 1.0 / math.tan(math.radians(80.0))
+    epsilons, errors = [3e-3, 1e-3, 3e-4], []
+    for eps in epsilons:
+        case = LayCase.from_mapping(pipe_with_epsilon(eps))
+        s = analyse(case, method="numeric").summary()
+        EI, L = case.bending_stiffness, s["suspended_length"]
+        err = max(abs(s["bottom_clamp_moment"] / (EI / (beta * L)) - 1),
+                  abs(s["top_clamp_moment"] / (EI * beta / ((1 + beta**2) * L)) - 1))
+        assert err < 15 * eps, (eps, err)
+        errors.append(err)
+    assert 0.8 < np.polyfit(np.log(epsilons), np.log(errors), 1)[0] < 1.3
