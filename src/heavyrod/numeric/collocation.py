@@ -40,6 +40,7 @@ from typing import Callable
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from scipy.linalg import solve_banded
 
 from ..solution import Status
 
@@ -319,49 +320,121 @@ def _pattern(N: int, n: int, k: int):
     return order, rows[order].astype(np.int32), indptr.astype(np.int32), size
 
 
-class _Linearisation:
-    """The condensed Newton matrix at one state, factorised, and the map residual -> correction."""
+def _solve_condensed(Ba, Bb, Bp, Gamma, Phi, rb, r):
+    """Solve the condensed system (module docstring) for (dy shape (N+1, n), dp shape (k,)).
 
-    def __init__(self, prob, x, z: _State, tab, F):
-        xs, h = _stage_points(x, tab)
-        N, s = xs.shape
-        n, k = prob.n, prob.k
-        self.N, self.s, self.n, self.k, self.h, self.tab = N, s, n, k, h, tab
-        Jy, Jp = prob.jac(xs.ravel(), z.Y.reshape(N * s, n), z.p, F.reshape(N * s, n))
-        Jy = Jy.reshape(N, s, n, n)
-        Jp = Jp.reshape(N, s, n, k)
-        # M = I - h (A kron I) blockdiag(J_il), shape (N, s n, s n)
-        M = -h[:, None, None, None, None] * tab.A[None, :, None, :, None] * Jy[:, None, :, :, :].transpose(0, 1, 3, 2, 4)
-        M = M.reshape(N, s * n, s * n)
-        M[:, np.arange(s * n), np.arange(s * n)] += 1.0
-        # right-hand sides E (identities stacked) and h (A kron I) P
-        E = np.broadcast_to(np.tile(np.eye(n), (s, 1)), (N, s * n, n))
-        AP = h[:, None, None, None] * np.einsum("jl,ilnq->ijnq", tab.A, Jp)
-        rhs = np.concatenate([E, AP.reshape(N, s * n, k)], axis=2)
-        self.Minv = np.linalg.inv(M)
-        W = self.Minv @ rhs                                              # (N, s n, n + k)
-        self.Wy, self.Wp = W[:, :, :n], W[:, :, n:]
-        # K = h [b_1 J_i1, ..., b_s J_is], shape (N, n, s n)
-        self.K = (h[:, None, None, None] * tab.b[None, :, None, None] * Jy).transpose(0, 2, 1, 3).reshape(N, n, s * n)
-        Gamma = np.eye(n)[None] + self.K @ self.Wy
-        Phi = self.K @ self.Wp + h[:, None, None] * np.einsum("j,ijnq->inq", tab.b, Jp)
-        Ba, Bb, Bp = prob.bcj(z.y[0], z.y[-1], z.p, prob.bcv(z.y[0], z.y[-1], z.p))
-        data = np.concatenate([Ba.ravel(), Bb.ravel(), Bp.ravel(), (-Gamma).ravel(),
-                               np.broadcast_to(np.eye(n), (N, n, n)).ravel(), (-Phi).ravel()])
-        order, indices, indptr, size = _pattern(N, n, k)
-        S = sp.csc_matrix((data[order], indices, indptr), shape=(size, size))
-        self.lu = spla.splu(S)
+    ``Gamma`` (N, n, n), ``Phi`` (N, n, k), continuity right-hand sides ``r`` (N, n), boundary rows
+    ``Ba dy_0 + Bb dy_N + Bp dp = rb``.  Separated boundary conditions (each row involves y(a) or y(b),
+    not both) give a banded matrix once dp is carried along as a constant state: LAPACK gbsv, O(N).
+    Otherwise a sparse LU (SuperLU) with partial pivoting.
+    """
+    left = ~np.any(Bb != 0.0, axis=1)
+    right = ~left
+    if np.any(Ba[right] != 0.0):
+        return _solve_sparse(Ba, Bb, Bp, Gamma, Phi, rb, r)
+    N, n, k = Phi.shape
+    m = n + k
+    n_a = int(left.sum())
+    lo, up, ab, diag_row = _band_layout(N, n, k, n_a)
+    # continuity block i: -[[Gamma, Phi], [0, I]] at z_i, I at z_(i+1); row - col = n_a + a - b
+    Gt = np.zeros((N, m, m))
+    Gt[:, :n, :n] = Gamma
+    Gt[:, :n, n:] = Phi
+    Gt[:, np.arange(n, m), np.arange(n, m)] = 1.0
+    a_idx, b_idx, col_idx = _band_block_index(N, m, n_a, up)
+    ab[a_idx, col_idx] = -Gt
+    ab[diag_row, m:] = 1.0
+    L = np.concatenate([Ba[left], Bp[left]], axis=1)                       # (n_a, m) at z_0
+    R = np.concatenate([Bb[right], Bp[right]], axis=1)                      # (n_b, m) at z_N
+    rows_l, cols_l = np.meshgrid(np.arange(n_a), np.arange(m), indexing="ij")
+    ab[up + rows_l - cols_l, cols_l] = L
+    rows_r, cols_r = np.meshgrid(np.arange(m - n_a), np.arange(m), indexing="ij")
+    ab[up + n_a + rows_r - cols_r, m * N + cols_r] = R
+    rhs = np.zeros(m * (N + 1))
+    rhs[:n_a] = rb[left]
+    rhs[n_a:n_a + m * N] = np.concatenate([r, np.zeros((N, k))], axis=1).ravel()
+    rhs[n_a + m * N:] = rb[right]
+    zsol = solve_banded((lo, up), ab, rhs, overwrite_ab=True, overwrite_b=True, check_finite=False)
+    zsol = zsol.reshape(N + 1, m)
+    return zsol[:, :n], zsol[0, n:]
 
-    def correction(self, G, H, B) -> _State:
-        """Newton correction solving J dz = -(G, H, B) with the stored factorisation."""
-        N, s, n, k = self.N, self.s, self.n, self.k
-        g = np.einsum("iab,ib->ia", self.Minv, G.reshape(N, s * n))
-        rhs = np.concatenate([-B, (-H - np.einsum("iab,ib->ia", self.K, g)).ravel()])
-        sol = self.lu.solve(rhs)
-        dy = sol[:(N + 1) * n].reshape(N + 1, n)
-        dp = sol[(N + 1) * n:]
-        dY = (np.einsum("iab,ib->ia", self.Wy, dy[:-1]) + self.Wp @ dp - g).reshape(N, s, n)
-        return _State(dy, dY, dp)
+
+@lru_cache(maxsize=64)
+def _band_shape(N: int, n: int, k: int, n_a: int):
+    m = n + k
+    return n_a + m - 1, max(m - 1, 2 * m - 1 - n_a), m * (N + 1)
+
+
+def _band_layout(N, n, k, n_a):
+    """Bandwidths (lo, up), a zeroed band matrix and the band row of the identity blocks."""
+    lo, up, size = _band_shape(N, n, k, n_a)
+    return lo, up, np.zeros((lo + up + 1, size)), up + n_a - (n + k)
+
+
+@lru_cache(maxsize=64)
+def _band_block_index(N, m, n_a, up):
+    """Band-storage indices of the blocks at z_i of the continuity rows, each shape (N, m, m)."""
+    a = np.arange(m)[None, :, None]
+    b = np.arange(m)[None, None, :]
+    i = np.arange(N)[:, None, None]
+    band_row = np.broadcast_to(up + n_a + a - b, (N, m, m))
+    col = np.broadcast_to(m * i + b, (N, m, m))
+    return band_row, b, col
+
+
+def _solve_sparse(Ba, Bb, Bp, Gamma, Phi, rb, r):
+    N, n, k = Phi.shape
+    data = np.concatenate([Ba.ravel(), Bb.ravel(), Bp.ravel(), (-Gamma).ravel(),
+                           np.broadcast_to(np.eye(n), (N, n, n)).ravel(), (-Phi).ravel()])
+    order, indices, indptr, size = _pattern(N, n, k)
+    S = sp.csc_matrix((data[order], indices, indptr), shape=(size, size))
+    sol = spla.splu(S).solve(np.concatenate([rb, r.ravel()]))
+    return sol[:(N + 1) * n].reshape(N + 1, n), sol[(N + 1) * n:]
+
+
+def _newton_correction(prob, x, z: _State, tab, G, H, B, F) -> _State:
+    """The Newton correction dz solving J(z) dz = -(G, H, B), by condensation (module docstring).
+
+    States that do not enter f (all-zero columns of df/dy, e.g. quadratures like R' = t) are
+    eliminated explicitly, so the per-interval dense solve involves only the ``nD`` dynamic states:
+    (s nD)^3 instead of (s n)^3 work.  Raises LinAlgError/RuntimeError on a singular matrix.
+    """
+    xs, h = _stage_points(x, tab)
+    N, s = xs.shape
+    n, k = prob.n, prob.k
+    Jy, Jp = prob.jac(xs.ravel(), z.Y.reshape(N * s, n), z.p, F.reshape(N * s, n))
+    Jy = Jy.reshape(N, s, n, n)
+    Jp = Jp.reshape(N, s, n, k)
+    D = np.flatnonzero(np.any(Jy != 0.0, axis=(0, 1, 2)))              # dynamic states
+    Q = np.setdiff1d(np.arange(n), D)                                    # quadrature states
+    nD = D.size
+    JD = Jy[:, :, :, D]                                                  # (N, s, n, nD)
+    hA = h[:, None, None] * tab.A[None]                                  # (N, s, s)
+    # M_DD = I - h (A kron I) blockdiag(J_il[D, D]), shape (N, s nD, s nD)
+    M = -(hA[:, :, None, :, None] * JD[:, None, :, D, :].transpose(0, 1, 3, 2, 4)).reshape(N, s * nD, s * nD)
+    M[:, np.arange(s * nD), np.arange(s * nD)] += 1.0
+    hAP = np.einsum("ijl,ilnq->ijnq", hA, Jp)                           # (N, s, n, k)
+    E = np.zeros((s, nD, n))
+    E[:, np.arange(nD), D] = 1.0
+    rhs = np.concatenate([np.broadcast_to(E.reshape(1, s * nD, n), (N, s * nD, n)),
+                          hAP[:, :, D, :].reshape(N, s * nD, k), G[:, :, D].reshape(N, s * nD, 1)], axis=2)
+    X = np.linalg.solve(M, rhs)                                          # (N, s nD, n + k + 1)
+    Wy, Wp, g = X[:, :, :n], X[:, :, n:n + k], X[:, :, n + k]
+    # continuity: dy_(i+1) - Gamma_i dy_i - Phi_i dp = -H_i - K_i g_i, K = h [b_j J_ij[:, D]]
+    K = (h[:, None, None, None] * tab.b[None, :, None, None] * JD).transpose(0, 2, 1, 3).reshape(N, n, s * nD)
+    Gamma = np.eye(n)[None] + K @ Wy
+    Phi = K @ Wp + h[:, None, None] * np.einsum("j,ijnq->inq", tab.b, Jp)
+    Ba, Bb, Bp = prob.bcj(z.y[0], z.y[-1], z.p, B)
+    r = -H - np.einsum("iab,ib->ia", K, g)
+    dy, dp = _solve_condensed(Ba, Bb, Bp, Gamma, Phi, -B, r)
+    dYD = (np.einsum("iab,ib->ia", Wy, dy[:-1]) + Wp @ dp - g).reshape(N, s, nD)
+    dY = np.empty((N, s, n))
+    dY[:, :, D] = dYD
+    if Q.size:
+        # Q rows of the stage equations: dY_j[Q] = dy[Q] + h sum_l A_jl (J_l[Q, D] dY_l[D] + P_l[Q] dp) - G_j[Q]
+        JdY = np.einsum("ilqd,ild->ilq", JD[:, :, Q, :], dYD) + Jp[:, :, Q, :] @ dp
+        dY[:, :, Q] = dy[:-1, None, Q] + np.einsum("ijl,ilq->ijq", hA, JdY) - G[:, :, Q]
+    return _State(dy, dY, dp)
 
 
 def _norm(d: _State, z: _State) -> float:
@@ -377,6 +450,7 @@ class _NewtonOutcome:
     z: _State
     F: np.ndarray | None
     iterations: int
+    omega: float | None = None
 
 
 def _cost(G, H, B) -> float:
@@ -384,27 +458,34 @@ def _cost(G, H, B) -> float:
     return float(np.sum(G * G) + np.sum(H * H) + np.sum(B * B))
 
 
-def _newton(prob, x, z: _State, tab, tol: float, max_iterations: int, armijo: float = 0.2,
-            backtrack: float = 0.5, n_trials: int = 6):
+def _newton(prob, x, z: _State, tab, tol: float, max_iterations: int, omega: float | None = None,
+            armijo: float = 0.2, backtrack: float = 0.5, n_trials: int = 6, safety: float = 4.0):
     """Newton's method with an Armijo line search on the residual (as in solve_bvp; Kierzenka &
     Shampine 2001, Sec. 4): a step ``lambda`` is accepted when the sum of squares drops by the factor
-    1 - 2 armijo lambda; after ``n_trials`` halvings the smallest step is taken.  Converged when the
-    scaled max-norm of the correction is below ``tol`` (the last correction is applied)."""
+    1 - 2 armijo lambda; after ``n_trials`` halvings the smallest step is taken.
+
+    Converged when the scaled max-norm ``nu`` of the correction is below ``tol``, or when after a full
+    step the quadratic prediction ``safety omega nu^2`` of the next one is; ``omega`` (the observed
+    ratio nu_(k+1)/nu_k^2, or the caller's estimate from a previous mesh) is returned for reuse.
+    """
     with np.errstate(all="ignore"):
         G, H, B, F = _residual(prob, x, z, tab)
     if not (np.all(np.isfinite(F)) and z.finite()):
         return _NewtonOutcome(Status.NOT_FINITE, z, None, 0)
     cost = _cost(G, H, B)
+    nu_prev = None
     for it in range(1, max_iterations + 1):
         try:
             with np.errstate(all="ignore"):
-                lin = _Linearisation(prob, x, z, tab, F)
-                dz = lin.correction(G, H, B)
+                dz = _newton_correction(prob, x, z, tab, G, H, B, F)
         except (RuntimeError, np.linalg.LinAlgError):
             return _NewtonOutcome(Status.SINGULAR, z, F, it)
         if not dz.finite():
             return _NewtonOutcome(Status.SINGULAR, z, F, it)
-        converged = _norm(dz, z) <= tol
+        nu = _norm(dz, z)
+        if nu_prev is not None and nu_prev > 0.0:
+            omega = max(nu / nu_prev**2, 1.0)
+        converged = nu <= tol
         lam = 1.0
         for trial_no in range(n_trials + 1):
             trial = z.axpy(lam, dz)
@@ -418,9 +499,11 @@ def _newton(prob, x, z: _State, tab, tol: float, max_iterations: int, armijo: fl
         if not ok:
             return _NewtonOutcome(Status.NOT_FINITE, z, F, it)
         z, G, H, B, F, cost = trial, Gt, Ht, Bt, Ft, cost_t
-        if converged:
-            return _NewtonOutcome(Status.SUCCESS, z, F, it)
-    return _NewtonOutcome(Status.MAX_ITERATIONS, z, F, max_iterations)
+        predicted = lam == 1.0 and omega is not None and safety * omega * nu**2 <= tol
+        if converged or predicted:
+            return _NewtonOutcome(Status.SUCCESS, z, F, it, omega)
+        nu_prev = nu if lam == 1.0 else None
+    return _NewtonOutcome(Status.MAX_ITERATIONS, z, F, max_iterations, omega)
 
 
 # -- 4. error estimate ----------------------------------------------------------------------------
@@ -482,7 +565,7 @@ def refine_mesh(x, err, tol, order, safety: float = 0.2, max_split: int = 8):
 
 # -- the public entry point -----------------------------------------------------------------------
 def solve_collocation(fun, bc, x, y, p=None, *, fun_jac=None, bc_jac=None, tol: float = 1e-8,
-                      max_nodes: int = 20000, stages: int = 5, max_iterations: int = 30,
+                      max_nodes: int = 20000, stages: int = 6, max_iterations: int = 30,
                       max_refinements: int = 12, newton_tol: float | None = None) -> CollocationResult:
     """Solve a two-point BVP by Gauss-Legendre collocation with error control (see the module docstring).
 
@@ -544,7 +627,7 @@ def solve_collocation(fun, bc, x, y, p=None, *, fun_jac=None, bc_jac=None, tol: 
         coarse = CollocationPolynomial(x, out.z.y.T, out.F, tab)
         x2 = _halve(x)
         y2, Y2 = _state_from_function(coarse, x2, tab, n)
-        out2 = _newton(prob, x2, _State(y2, Y2, out.z.p), tab, newton_tol, max_iterations)
+        out2 = _newton(prob, x2, _State(y2, Y2, out.z.p), tab, newton_tol, max_iterations, out.omega)
         iterations += out2.iterations
         if out2.status is not Status.SUCCESS:
             return _failure(out2.status, best, x, n, p, iterations, refinement,

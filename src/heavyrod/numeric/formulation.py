@@ -11,8 +11,12 @@ mesh:
 
     R'   = t
     t'   = w / eps
-    w'   = (Te t - s j + C + eps tau t x w - t |w|^2) / eps
+    w'   = (Te t - s j + C + eps tau t x w - t |w|^2 + lam q t) / eps
     phi' = 2 pi Tw - t_y / (1 - t_y^2) ((t x w).j) / eps          (Eq. B8, rotation condition only)
+
+where ``q = |t|^2 - 1`` and ``lam = 2 + |w|^2 + Te^2``.  The term ``lam q t`` vanishes on every solution
+of Eq. (13) (q = 0, see below); it is a constraint stabilisation that removes spurious solutions with
+|t| != 1 (without it the extended system has them, e.g. at eps = 0.1 for the Figure 2 geometry).
 
 State layout (``y`` has shape (n, m))::
 
@@ -28,11 +32,14 @@ Count: specified torque (Eq. 9, Tw given): 9 states + 3 parameters = 12 boundary
 rotation (Eq. 5): 10 states + 4 parameters = 14 boundary conditions.
 
 Why the full tangent at both ends.  With ``q = |t|^2 - 1`` and ``P = t.t'`` the system gives
-``q' = 2 P`` and ``P' = q (Te/eps^2 - |t'|^2)``: a linear, homogeneous second-order equation for q.
-Imposing |t| = 1 at both clamps (q(0) = q(1) = 0, implied by t(0) = B0, t(1) = B1 with unit B0, B1)
-forces q == 0, i.e. |R'| = 1 and R'.R'' = 0 on the solution, and the problem is well conditioned.
-Pinning instead t(0) and t.t'(0) = 0 at one end (with two components of t(1)) shoots the q-modes
-exp(+-sqrt(2 Te) s / eps) across the rod and is exponentially ill-conditioned.
+``q' = 2 P`` and ``P' = q (Te + lam (1 + q) - |w|^2) / eps^2``: a homogeneous second-order equation for
+q.  Imposing |t| = 1 at both clamps (q(0) = q(1) = 0, implied by t(0) = B0, t(1) = B1 with unit B0, B1)
+forces q == 0, i.e. |R'| = 1 and R'.R'' = 0 on the solution: near q = 0 the coefficient is
+(Te^2 + Te + 2)/eps^2 > 0, so by the maximum principle the only solution is q = 0.  (Without the
+stabilisation the coefficient Te/eps^2 - |t'|^2 changes sign in strongly bent layers or under
+compression, and solutions with q != 0 exist.)  Pinning instead t(0) and t.t'(0) = 0 at one end (with
+two components of t(1)) shoots the q-modes exp(+-sqrt(2 Te) s / eps) across the rod and is
+exponentially ill-conditioned.
 """
 from __future__ import annotations
 
@@ -56,6 +63,12 @@ def _skew(a):
     """[a]x with [a]x b = a x b; a shape (3, m) -> shape (3, 3, m)."""
     z = np.zeros_like(a[0])
     return np.array([[z, -a[2], a[1]], [a[2], z, -a[0]], [-a[1], a[0], z]])
+
+
+def _stabilisation(Te, ww):
+    """lam = 2 + |w|^2 + Te^2 of the constraint stabilisation (module docstring); Te + lam - |w|^2
+    = Te^2 + Te + 2 > 0 for every Te."""
+    return 2.0 + ww + Te**2
 
 
 @dataclass(frozen=True)
@@ -98,7 +111,10 @@ class RodSystem:
         f = np.empty_like(y)
         f[_R] = t
         f[_T] = w / eps
-        f[_W] = (Te * t + C[:, None] + eps * tau * txw - t * np.sum(w * w, axis=0)) / eps
+        ww = np.sum(w * w, axis=0)
+        q = np.sum(t * t, axis=0) - 1.0
+        lam = _stabilisation(Te, ww)
+        f[_W] = (Te * t + C[:, None] + eps * tau * txw - t * ww + lam * q * t) / eps
         f[7] -= s / eps
         if self.rotation:
             ty = t[1]
@@ -127,6 +143,13 @@ class RodSystem:
         dfy[_W, _W] = (eps * tau * _skew(t) - 2.0 * t[:, None, :] * w[None, :, :]) / eps
         dfp = np.zeros((n, k, m))
         dfp[_W, 0:3] = (I3 - t[:, None, :] * t[None, :, :]) / eps
+        # the stabilisation lam q t, lam = 2 + |w|^2 + Te^2: d/dt, d/dw, d/dC
+        q = np.sum(t * t, axis=0) - 1.0
+        lam = _stabilisation(Te, ww)
+        tt = t[:, None, :] * t[None, :, :]
+        dfy[_W, _T] += (2.0 * q * Te * t[:, None, :] * dTe[None, :, :] + 2.0 * lam * tt + lam * q * I3) / eps
+        dfy[_W, _W] += 2.0 * q * t[:, None, :] * w[None, :, :] / eps
+        dfp[_W, 0:3] -= 2.0 * q * Te * tt / eps
         if self.rotation:
             txw = _cross(t, w)
             ty = t[1]

@@ -17,23 +17,30 @@ def layer_widths(epsilon: float, C) -> tuple[float, float]:
     return epsilon / np.sqrt(T0), epsilon / np.sqrt(T1)
 
 
-def graded_mesh(epsilon: float, C, *, outer_step: float = 0.05, layer_step: float = 0.5,
-                growth: float = 0.25) -> np.ndarray:
-    """Mesh on [0, 1] with steps ``h(s) = min(outer_step, layer_step l0 + growth s,
-    layer_step l1 + growth (1 - s))``: ``layer_step`` layer widths at each clamp, growing
-    geometrically by the factor 1 + ``growth`` into a uniform outer mesh.  Shape (m,)."""
-    l0, l1 = layer_widths(epsilon, C)
-    h0, h1 = layer_step * l0, layer_step * l1
+def graded_mesh(epsilon: float, C, *, tol: float = 1e-8, order: int = 7, outer_step: float = 0.05,
+                layer_step: float = 0.25, inner_growth: float = 0.12, outer_growth: float = 0.25) -> np.ndarray:
+    """Mesh on [0, 1] graded into both clamp layers.  Shape (m,).
 
-    def march(h_start):
+    From each clamp the step starts at ``layer_step`` layer widths, grows by the factor
+    1 + ``inner_growth`` per interval up to one layer width (where the layer solution has structure),
+    then by 1 + ``outer_growth`` up to ``outer_step``.  The defaults suit 6-stage collocation
+    (``order`` = 7 between mesh points) at ``tol`` = 1e-8; steps scale as (tol/1e-8)^(1/order).
+    """
+    scale = min((tol / 1e-8) ** (1.0 / order), 4.0)
+    l0, l1 = layer_widths(epsilon, C)
+    outer = min(outer_step * scale, 0.1)
+
+    def march(width):
+        h = min(layer_step * scale * width, outer)
         pts = [0.0]
         while pts[-1] < 0.5:
-            pts.append(pts[-1] + min(outer_step, h_start + growth * pts[-1]))
+            pts.append(pts[-1] + h)
+            h = min(h * (1.0 + (inner_growth if h < width else outer_growth)), outer)
         return np.array(pts)
 
-    left = march(h0)
-    right = 1.0 - march(h1)
+    left = march(l0)
+    right = 1.0 - march(l1)
     x = np.unique(np.concatenate([left[left < 0.5], [0.5], right[right > 0.5]]))
-    # near s = 1/2 the step is outer_step on both sides: drop slivers next to the midpoint
-    sliver = (np.abs(x - 0.5) < 0.5 * outer_step) & (x != 0.5)
+    # near s = 1/2 the step is (close to) the outer step on both sides: drop slivers next to it
+    sliver = (np.abs(x - 0.5) < 0.5 * min(np.diff(left)[-1], -np.diff(right)[-1])) & (x != 0.5)
     return x[~sliver]

@@ -27,11 +27,12 @@ __all__ = ["solve", "CONTINUATION_START"]
 
 CONTINUATION_START = 0.3       # epsilon where the Hermite guess starts the continuation
 _CONTINUATION_TOL = 1e-5       # accuracy of the intermediate continuation steps
-_CHECK_FACTOR = 1e3            # a check this many times the tolerance is a failure (CHECK_FAILED)
+_CHECK_FACTOR = 1e3            # a check this many times the tolerance is a failure (CHECK_FAILED) ...
+_CHECK_FLOOR = 1e-6            # ... or above this, whichever is larger (the check's own quadrature errors)
 
 
 def solve(problem: RodProblem, *, tol: float = 1e-8, max_nodes: int = 20000,
-          initial_guess: RodSolution | str | None = None, throw: bool = False, stages: int = 5,
+          initial_guess: RodSolution | str | None = None, throw: bool = False, stages: int = 6,
           max_iterations: int = 30) -> NumericSolution:
     """Solve Eq. (13) for ``problem`` by collocation (state layout: :mod:`.formulation`).
 
@@ -107,7 +108,7 @@ def _asymptotic_guess(problem: RodProblem, notes: list[str]) -> Guess | None:
 
 def _collocate(problem: RodProblem, guess: Guess, *, tol, max_nodes, stages, max_iterations):
     system = RodSystem(problem)
-    x = graded_mesh(problem.epsilon, guess.p[:3])
+    x = graded_mesh(problem.epsilon, guess.p[:3], tol=tol, order=stages + 1)
     return solve_collocation(system.fun, system.bc, x, guess.state, guess.p, fun_jac=system.fun_jac,
                              bc_jac=system.bc_jac, tol=tol, max_nodes=max_nodes, stages=stages,
                              max_iterations=max_iterations)
@@ -152,7 +153,7 @@ def _finish(problem, result, notes, start, tol, throw) -> NumericSolution:
         elapsed = time.perf_counter() - start
         provisional = NumericSolution(problem, result, status, None)
         checks = check_solution(provisional)
-        if not math.isfinite(checks.max) or checks.max > _CHECK_FACTOR * max(tol, 1e-10) * _check_scale(problem):
+        if not math.isfinite(checks.max) or checks.max > max(_CHECK_FACTOR * tol, _CHECK_FLOOR):
             status = Status.CHECK_FAILED
             notes.append(f"a-posteriori check failed: {checks}")
     else:
@@ -171,7 +172,3 @@ def _finish(problem, result, notes, start, tol, throw) -> NumericSolution:
 def _finite(result) -> bool:
     return bool(np.all(np.isfinite(result.y)) and np.all(np.isfinite(result.p)))
 
-
-def _check_scale(problem: RodProblem) -> float:
-    """The Eq. (13) residual is a derivative-level quantity: allow for 1/eps from the layers."""
-    return 1.0 / problem.epsilon
