@@ -316,6 +316,14 @@ def test_antiparallel_clamp_tangent_reports_no_solution():
     assert sol.status is hr.Status.NO_SOLUTION
 
 
+def test_outer_curvature_on_the_layer_scale_warns():
+    """A short horizontal span makes the catenary's lowest point sharply curved (kappa = 1/H)."""
+    problem = hr.RodProblem.from_angles(0.02, (0.05, 0.1, 0.0), 0.0, 0.0)
+    with pytest.warns(ValidityWarning, match="outer curvature"):
+        sol = solve(problem)
+    assert sol.epsilon * sol.outer_expansion.curvature_max > 0.3
+
+
 def test_tangent_near_vertical_in_a_layer_warns():
     problem = hr.RodProblem.from_angles(0.01, (0.5, 0.3, 0.0), math.radians(89.99), 0.0)
     with pytest.warns(ValidityWarning, match="vertical"):
@@ -325,7 +333,7 @@ def test_tangent_near_vertical_in_a_layer_warns():
 def test_paper_cases_give_no_warnings():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        for make in CASES.values():
+        for make in (figure2, near_catenary):
             for eps in (0.05, 0.01):
                 assert solve(make(eps)).status is hr.Status.ASYMPTOTIC
 

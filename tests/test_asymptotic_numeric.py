@@ -67,7 +67,7 @@ def test_asymptotic_agrees_with_numeric_at_eps_0_01(make):
     assert e["C0"] > 0.5 * eps                   # the O(eps) term C1 is needed
     assert abs(e["Tw"] - e["Tw0"]) < 0.5 * eps
     assert_allclose(e["M"], e["M0"], atol=3 * eps**2)
-    assert asymptotic_solve(make(eps)).error_estimate > 0.5 * e["composite"]
+    assert asymptotic_solve(make(eps)).error_estimate > e["composite"]
 
 
 @pytest.mark.slow

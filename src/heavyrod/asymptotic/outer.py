@@ -157,6 +157,17 @@ class OuterExpansion:
         """(X1, Y1, Z1) of Eq. (19) (indefinite I1, I2, I3): R1(0) - K(0)."""
         return self.R1_start - self._K(np.array([0.0]))[:, 0]
 
+    @property
+    def W_min(self) -> float:
+        """min over [0, 1] of W = |s j - C0| (the smallest outer tension magnitude)."""
+        p = min(max(self.C0[1], 0.0), 1.0) - self.C0[1]
+        return math.hypot(self.H, p)
+
+    @property
+    def curvature_max(self) -> float:
+        """max over [0, 1] of the catenary's curvature |R0''| = H/W^2 (at the lowest tension)."""
+        return self.H / self.W_min**2
+
     def tension0(self, s) -> np.ndarray:
         """Leading-order outer (effective) tension T0 = s (R0'.j) - C0.R0' = -alpha W, shape (m,)."""
         p = np.atleast_1d(np.asarray(s, float)) - self.C0[1]

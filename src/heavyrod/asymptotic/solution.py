@@ -22,10 +22,11 @@ from .inner import ClampLayer, LayerError, cross3, layer_twist
 from .matching import first_order_outer
 from .outer import CatenaryError, OuterExpansion, branch_sign, catenary_constant
 
-__all__ = ["AsymptoticSolution", "solve", "EPSILON_WARN", "LAYER_WIDTH_WARN", "VERTICAL_WARN"]
+__all__ = ["AsymptoticSolution", "solve", "EPSILON_WARN", "LAYER_WIDTH_WARN", "CURVATURE_WARN", "VERTICAL_WARN"]
 
 EPSILON_WARN = 0.1          # epsilon above this is "not small"
 LAYER_WIDTH_WARN = 0.2      # layer width epsilon/sqrt(tension at the clamp) above this: layers overlap
+CURVATURE_WARN = 0.3       # epsilon times the largest curvature of the outer catenary above this
 VERTICAL_WARN = 1e-3        # 1 - |t.j| below this somewhere in a layer: theta near pi/2 (Eq. 5 singular)
 
 _J = np.array([0.0, 1.0, 0.0])
@@ -248,11 +249,17 @@ class AsymptoticSolution(RodSolution):
 
     @property
     def error_estimate(self) -> float | None:
-        """Size of the first neglected term, eps^2 times the scale of the O(eps^2) terms (docs/asymptotics.md)."""
-        if self.outer_expansion is None:
+        """Estimate of max_s |R - R_c|: eps^2 times the scale of the neglected O(eps^2) terms.
+
+        ``3 eps^2 (2 (1 + kappa_max) + |C1|/W_min)``, with kappa_max = H/W_min^2 the largest curvature of
+        the outer catenary and |C1|/W_min a bound on |R1'| (Eq. 18).  Calibrated against the numerical
+        solution (docs/asymptotics.md): it exceeded the actual error in every case tried.
+        """
+        outer = self.outer_expansion
+        if outer is None:
             return None
-        scale = 1.0 + float(np.linalg.norm(self.C1)) + 1.0 / self.bottom.k**2 + 1.0 / self.top.k**2
-        return self.epsilon**2 * scale
+        scale = 2.0 * (1.0 + outer.curvature_max) + float(np.linalg.norm(outer.C1)) / outer.W_min
+        return 3.0 * self.epsilon**2 * scale
 
     @cached_property
     def diagnostics(self) -> Diagnostics:
@@ -274,8 +281,9 @@ def solve(problem: RodProblem, **options) -> AsymptoticSolution:
     """The matched asymptotic solution of ``problem`` (Section 3), with the corrections of
     docs/corrections.md.  No options are used at present (accepted for interface symmetry).
 
-    Warns (:class:`~heavyrod.errors.ValidityWarning`) for eps > 0.1, layers that are not thin, a
-    tangent near the vertical in a layer, and the compressive branch; returns ``Status.NO_SOLUTION``
+    Warns (:class:`~heavyrod.errors.ValidityWarning`) for eps > 0.1, layers that are not thin, an outer
+    catenary that bends on the layer scale (eps kappa_max > 0.3), a tangent near the vertical
+    (rotation condition) and the compressive branch; returns ``Status.NO_SOLUTION``
     when C0 or the layer constants do not exist (never NaN).
     """
     notes: list[str] = []
@@ -305,11 +313,15 @@ def solve(problem: RodProblem, **options) -> AsymptoticSolution:
             _warn(notes, f"the clamp layer at {name} has width epsilon/sqrt(T) = {width:.3g} > "
                          f"{LAYER_WIDTH_WARN:g}: the layers are not thin")
     vertical = max(_max_vertical(problem.B0, bottom.N), _max_vertical(-top.N, problem.B1))
-    if 1.0 - vertical < VERTICAL_WARN:
+    if problem.rotation_specified and 1.0 - vertical < VERTICAL_WARN:
         _warn(notes, f"the tangent comes within {math.degrees(math.acos(min(vertical, 1.0))):.3g} deg of "
                      "the vertical in a clamp layer: theta near pi/2, where the rotation condition (Eq. 5) "
                      "is singular")
     notes.append("clamp-layer constants from the corrected Eqs. (35)/(39): sech^2 r = (1 - tau0.N)/2 "
                  "(docs/corrections.md)")
     outer = first_order_outer(problem.A0, C0, branch_sign(problem.branch), bottom, top)
+    bend = eps * outer.curvature_max
+    if bend > CURVATURE_WARN:
+        _warn(notes, f"epsilon times the largest outer curvature is {bend:.3g} > {CURVATURE_WARN:g}: the "
+                     "catenary bends on the length scale of the clamp layers")
     return AsymptoticSolution(problem, outer, bottom, top, C0, Status.ASYMPTOTIC, "", tuple(notes))
