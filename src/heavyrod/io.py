@@ -50,6 +50,9 @@ def write_bytes_atomic(path: str | os.PathLike, data: bytes) -> None:
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as fh:
+            # mkstemp creates the file 0600; give the result the usual mode of a new output file
+            # (an existing file keeps its own), so outputs stay readable as with a plain open()
+            os.fchmod(fh.fileno(), path.stat().st_mode & 0o777 if path.exists() else 0o644)
             fh.write(data)
         os.replace(tmp, path)
     except BaseException:
