@@ -143,3 +143,11 @@ def test_paper_command_writes_its_files(tmp_path):
     assert (out / "figure2.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     summary = _strict_json((out / "paper.json").read_text())
     assert summary["converged"] is True and len(summary["rows"]) == 8
+
+
+def test_warnings_are_one_line_each():
+    result = _run(["solve", "--eps", "0.2", "--end", "0.75", "0.2", "0.1", "--theta1", "0", "--psi1", "-90",
+                   "--method", "asymptotic"], 0)
+    lines = result.stderr.strip().splitlines()
+    assert lines and all(line.startswith("heavyrod: warning: ") for line in lines)
+    assert any("epsilon = 0.2" in line for line in lines)

@@ -9,6 +9,7 @@ import typer
 from ..errors import InputError
 from ..paper import DEFAULT_ERROR_EPSILONS, reproduce
 from .app import EXIT_NOT_CONVERGED, EXIT_OK, OneLineUsageErrors, app, input_errors_exit_2
+from .solve import one_line_warnings
 
 __all__ = ["paper_command"]
 
@@ -31,7 +32,8 @@ def paper_command(
             raise InputError("--error-eps", e, "a number in (0, 0.3]")
     if out.exists() and not out.is_dir():
         raise InputError("--out", str(out), "a folder (a file of that name exists)")
-    result = reproduce(out, asymptotic=asymptotic, error_epsilons=epsilons)
+    with one_line_warnings():
+        result = reproduce(out, asymptotic=asymptotic, error_epsilons=epsilons)
     typer.echo(result.table, nl=False)
     for note in result.notes:
         typer.echo(f"note: {note}")

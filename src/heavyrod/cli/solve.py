@@ -9,6 +9,9 @@ Exit status: 0 converged, 2 bad input (one line on stderr), 3 not converged (the
 """
 from __future__ import annotations
 
+import contextlib
+import sys
+import warnings
 from pathlib import Path
 from typing import Annotated, Any, Optional
 
@@ -21,7 +24,7 @@ from ..io import write_json
 from ..report import compare_solutions, solution_document
 from .app import EXIT_NOT_CONVERGED, EXIT_OK, OneLineUsageErrors, app, input_errors_exit_2
 
-__all__ = ["solve_command", "compare_command"]
+__all__ = ["solve_command", "compare_command", "one_line_warnings"]
 
 _PROBLEM = "Problem (or a case file)"
 _SOLVER = "Solver and output"
@@ -97,6 +100,19 @@ def _case(case: Path | None, problem_flags: dict[str, Any], solver_flags: dict[s
         raise
 
 
+@contextlib.contextmanager
+def one_line_warnings():
+    """Show each warning raised inside (e.g. a ValidityWarning of the asymptotic solution) as one line
+    ``heavyrod: warning: ...`` on stderr, once, instead of Python's two-line file:line format."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            yield
+        finally:
+            for message in dict.fromkeys(str(w.message) for w in caught):
+                print(f"heavyrod: warning: {' '.join(message.split())}", file=sys.stderr)
+
+
 def _fmt(x) -> str:
     return "n/a" if x is None else f"{x:.6g}"
 
@@ -134,7 +150,8 @@ def solve_command(case: CaseFile = None, eps: Eps = None, kappa: Kappa = None, p
     problem, options = _case(case, dict(zip(_PROBLEM_FLAGS, (eps, kappa, poisson_ratio, end, theta1, psi1,
                                                              phi1, twist, sigma, depth, branch))),
                              dict(zip(_SOLVER_FLAGS, (method, points, tol, max_nodes))))
-    solution = api.solve(problem, options["method"], **solver_options(options))
+    with one_line_warnings():
+        solution = api.solve(problem, options["method"], **solver_options(options))
     doc = solution_document(solution, points=options["points"])
     if json_path is not None:
         write_json(json_path, doc)
@@ -172,8 +189,9 @@ def compare_command(case: CaseFile = None, eps: Eps = None, kappa: Kappa = None,
     problem, options = _case(case, dict(zip(_PROBLEM_FLAGS, (eps, kappa, poisson_ratio, end, theta1, psi1,
                                                              phi1, twist, sigma, depth, branch))),
                              dict(zip(("--tol", "--max-nodes"), (tol, max_nodes))))
-    numeric = api.solve(problem, "numeric", **options["solver"])
-    asymptotic = api.solve(problem, "asymptotic")
+    with one_line_warnings():
+        numeric = api.solve(problem, "numeric", **options["solver"])
+        asymptotic = api.solve(problem, "asymptotic")
     doc = compare_solutions(numeric, asymptotic)
     if json_path is not None:
         write_json(json_path, doc)
