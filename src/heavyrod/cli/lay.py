@@ -81,7 +81,7 @@ def lay_command(
     json_path: Annotated[Optional[str], typer.Option("--json", metavar="PATH",
                                                      help="Write the summary as JSON ('-' = stdout).")] = None,
     csv_path: Annotated[Optional[str], typer.Option("--csv", metavar="PATH",
-                                                    help="Write the profile along the line as CSV.")] = None,
+                                                    help="Write the profile along the line as CSV ('-' = stdout).")] = None,
     plot_path: Annotated[Optional[str], typer.Option("--plot", metavar="PATH",
                                                      help="Write side/top views, tension and moment (PNG, PDF, SVG).")] = None,
     method: Annotated[Optional[str], typer.Option("--method", metavar="auto|numeric|asymptotic",
@@ -105,6 +105,6 @@ def lay_command(
         from ..lay.plotting import save_lay_figure
 
         save_lay_figure(result, plot_path)
-    if json_path != "-":
+    if "-" not in (json_path, csv_path):  # stdout carries the JSON or CSV instead of the table
         _print_summary(result, summary)
     raise typer.Exit(EXIT_OK if summary["converged"] else EXIT_NOT_CONVERGED)

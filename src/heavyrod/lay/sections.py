@@ -38,6 +38,8 @@ class PipeSection:
     coating_thickness: float = 0.0
     coating_density: float = 0.0
 
+    kind = "pipe"  # the config table, and the name in messages
+
     def __post_init__(self):
         for name in ("outer_diameter", "wall_thickness", "steel_density", "youngs_modulus"):
             _positive(f"pipe.{name}", getattr(self, name))
@@ -48,8 +50,6 @@ class PipeSection:
                              f"a wall thinner than the outer radius {self.outer_diameter / 2:.6g} m")
         if not -1.0 < self.poisson_ratio <= 0.5:
             raise InputError("pipe.poisson_ratio", self.poisson_ratio, "a number in (-1, 0.5]")
-
-    kind = "pipe"
 
     @property
     def inner_diameter(self) -> float:
@@ -103,12 +103,12 @@ class CableSection:
     bending_stiffness: float
     torsional_stiffness: float
 
+    kind = "cable"
+    youngs_modulus = None  # a cable has no single E: no bending stress is reported
+
     def __post_init__(self):
         for name in ("outer_diameter", "mass_per_length", "bending_stiffness", "torsional_stiffness"):
             _positive(f"cable.{name}", getattr(self, name))
-
-    kind = "cable"
-    youngs_modulus = None  # a cable has no single E: no bending stress is reported
 
     @property
     def displacing_diameter(self) -> float:
