@@ -191,9 +191,10 @@ def test_shipped_examples_run(name):
     assert summary["converged"], summary["message"]
     assert summary["method"] in ("numeric", "asymptotic") and summary["method_note"]
     assert result.solution.diagnostics.checks.max_residual < 1e-6
-    # near-catenary: the top tension is the catenary's w L sqrt(1 + beta^2) to O(epsilon^2)
+    # near-catenary: the top tension is the catenary's w L sqrt(1 + beta^2) to O(epsilon^2) (touchdown
+    # model: exactly, with L its reference length, the near-catenary one)
     w, L, beta = case.submerged_weight, summary["suspended_length"], summary["beta"]
-    assert_allclose(summary["top_tension"], w * L * math.hypot(1, beta), rtol=max(30 * summary["epsilon"] ** 2, 1e-6)
+    assert_allclose(summary["top_tension"], w * summary.get("reference_length", L) * math.hypot(1, beta), rtol=max(30 * summary["epsilon"] ** 2, 1e-6)
                     + abs(summary["a3"]))
     profile = result.profile()
     assert all(np.all(np.isfinite(v)) for v in profile.values())

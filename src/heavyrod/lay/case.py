@@ -33,7 +33,7 @@ __all__ = ["LayCase", "Environment", "Vessel", "Seabed", "Allowables", "Analysis
            "SEABED_MODELS", "DEFAULT_SEABED_MODEL", "LAY_METHODS"]
 
 SEABED_MODELS = ("touchdown", "clamped")
-DEFAULT_SEABED_MODEL = "clamped"  # becomes "touchdown" once heavyrod.lay.touchdown is in place (issue 8)
+DEFAULT_SEABED_MODEL = "touchdown"  # the free lift-off of heavyrod.lay.touchdown (issue 8); "clamped": the paper
 LAY_METHODS = ("auto", "numeric", "asymptotic")
 STANDARD_GRAVITY = 9.80665  # m/s^2
 SEAWATER_DENSITY = 1025.0   # kg/m^3
