@@ -330,6 +330,18 @@ def test_tangent_near_vertical_in_a_layer_warns():
         solve(problem)
 
 
+def test_max_vertical_on_a_layer_arc_matches_sampling():
+    from heavyrod.asymptotic.solution import _max_vertical
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        a, b = rng.normal(size=3), rng.normal(size=3)
+        a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
+        n = np.cross(a, b) / np.linalg.norm(np.cross(a, b))
+        phi = np.linspace(0, math.atan2(np.cross(a, b) @ n, a @ b), 4001)
+        arc = np.cos(phi) * a[:, None] + np.sin(phi) * np.cross(n, a)[:, None]
+        assert_allclose(_max_vertical(a, b), np.max(np.abs(arc[1])), atol=1e-6)
+
+
 def test_paper_cases_give_no_warnings():
     with warnings.catch_warnings():
         warnings.simplefilter("error")

@@ -18,7 +18,7 @@ from ..geometry import twist_rate_geometric
 from ..problem import Branch, RodProblem
 from ..solution import Checks, Diagnostics, RodSolution, Status, check_solution, layer_quadrature
 from .composite import common_bottom, common_top, composite
-from .inner import ClampLayer, LayerError, cross3, layer_twist
+from .inner import ClampLayer, LayerError, layer_twist
 from .matching import first_order_outer
 from .outer import CatenaryError, OuterExpansion, branch_sign, catenary_constant
 
@@ -32,22 +32,31 @@ VERTICAL_WARN = 1e-3        # 1 - |t.j| below this somewhere in a layer: theta n
 _J = np.array([0.0, 1.0, 0.0])
 
 
-def _max_vertical(a: np.ndarray, b: np.ndarray) -> float:
-    """max |t.j| while t turns in a plane from a to b along the shorter arc (a layer's tangent path)."""
-    best = max(abs(a[1]), abs(b[1]))
-    n = cross3(a, b)
-    norm = float(np.linalg.norm(n))
+def _max_vertical(a, b) -> float:
+    """max |t.j| while t turns in a plane from a to b along the shorter arc (a layer's tangent path).
+
+    Pure-Python scalar arithmetic: this runs on every construction (numpy overhead would dominate).
+    """
+    ax, ay, az = (float(v) for v in a)
+    bx, by, bz = (float(v) for v in b)
+    best = max(abs(ay), abs(by))
+    nx, ny, nz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+    norm = math.sqrt(nx * nx + ny * ny + nz * nz)
     if norm <= 1e-12:
         return best
-    n = n / norm
-    g = _J - n[1] * n                      # direction of j projected on the plane: extremal t.j
-    g_norm = float(np.linalg.norm(g))
+    nx, ny, nz = nx / norm, ny / norm, nz / norm
+    # Extremal t.j on the great circle: j projected on the plane, g = j - n_y n; inside the arc iff
+    # (a x g).n >= 0 and (g x b).n >= 0.
+    gx, gy, gz = -ny * nx, 1.0 - ny * ny, -ny * nz
+    g_norm = math.sqrt(gx * gx + gy * gy + gz * gz)
     if g_norm <= 1e-15:
         return best
     for sgn in (1.0, -1.0):
-        gg = sgn * g / g_norm
-        if cross3(a, gg) @ n >= 0.0 and cross3(gg, b) @ n >= 0.0:
-            best = max(best, abs(gg[1]))
+        ux, uy, uz = sgn * gx / g_norm, sgn * gy / g_norm, sgn * gz / g_norm
+        a_u = (ay * uz - az * uy) * nx + (az * ux - ax * uz) * ny + (ax * uy - ay * ux) * nz
+        u_b = (uy * bz - uz * by) * nx + (uz * bx - ux * bz) * ny + (ux * by - uy * bx) * nz
+        if a_u >= 0.0 and u_b >= 0.0:
+            best = max(best, abs(uy))
     return best
 
 
