@@ -28,14 +28,13 @@ def test_every_key_is_used():
                "problem": {"epsilon": 0.02, "end": [0.5, 0.3, -0.1], "end_tangent": [0.6, 0.8, 0.0],
                            "poisson_ratio": 0.25, "total_twist": 0.3, "sigma": 0.7, "depth": 0.9,
                            "branch": "compressive", "start": [0.0, 0.0, 0.0], "start_tangent": [0.0, 0.0, 1.0]},
-               "solver": {"method": "asymptotic", "points": 11, "tol": 1e-6, "max_nodes": 5000}}
+               "solver": {"method": "numeric", "points": 11, "tol": 1e-6, "max_nodes": 5000}}
     problem, options = problem_from_mapping(mapping)
     assert problem == RodProblem(epsilon=0.02, end=(0.5, 0.3, -0.1), end_tangent=(0.6, 0.8, 0.0),
                                  kappa=1 / 1.25, twist=SpecifiedTorque(0.3), sigma=0.7, depth=0.9,
                                  branch=Branch.COMPRESSIVE, start_tangent=(0.0, 0.0, 1.0))
-    assert options == {"method": "asymptotic", "points": 11, "solver": {"tol": 1e-6, "max_nodes": 5000}}
-    assert solver_options(options) == {}
-    assert solver_options({**options, "method": "numeric"}) == {"tol": 1e-6, "max_nodes": 5000}
+    assert options == {"method": "numeric", "points": 11, "solver": {"tol": 1e-6, "max_nodes": 5000}}
+    assert solver_options(options) == {"tol": 1e-6, "max_nodes": 5000}
 
 
 def test_twisting_moment_gives_the_torque_of_eq_9():
@@ -112,6 +111,8 @@ def test_shipped_examples_load():
     ({"problem": BASE, "solver": {"tol": 0.0}}, "solver.tol"),
     ({"problem": BASE, "solver": {"max_nodes": "many"}}, "solver.max_nodes"),
     ({"problem": BASE, "solver": {"order": 4}}, "solver.order"),
+    ({"problem": BASE, "solver": {"points": 10**9}}, "solver.points"),
+    ({"problem": BASE, "solver": {"method": "asymptotic", "tol": 1e-6}}, "solver.tol"),
     ({"problem": BASE, "solver": []}, "solver"),
 ])
 def test_bad_mappings_name_the_key(mapping, key):

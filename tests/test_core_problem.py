@@ -1,6 +1,7 @@
 """Every bad-input class of issue 2 gives an InputError naming the parameter in the API, and exit status 2
 with exactly one line on stderr (no traceback) at the CLI."""
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -116,6 +117,8 @@ def test_cli_bad_input_exit_2_one_line(name):
     (["--points", "1"], "--points"),
     (["--tol", "0"], "--tol"),
     (["--max-nodes", "0"], "--max-nodes"),
+    (["--points", "100000000000"], "--points"),
+    (["--method", "asymptotic", "--tol", "1e-6"], "--tol"),
 ])
 def test_cli_malformed_flags_exit_2_one_line(args, flag):
     base = ["solve", "--eps", "0.05", "--end", "0.75", "0.2", "0.1", "--theta1", "0"]
@@ -167,3 +170,12 @@ def test_angles_in_degrees_reach_the_problem_unchanged():
                                  twist=SpecifiedRotation(math.radians(10)))
     assert p == ref
     assert_allclose(np.degrees([p.theta1, p.psi1]), [30.0, 45.0])
+
+
+def test_cli_unwritable_outputs_exit_2(tmp_path):
+    args = ["solve", str(Path(__file__).resolve().parents[1] / "examples" / "figure2.toml")]
+    _one_line_exit_2([*args, "--json", str(tmp_path)], "--json")          # a directory
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    _one_line_exit_2([*args, "--json", str(blocker / "out.json")], "--json")  # parent is a file
+    _one_line_exit_2(["paper", "--out", str(blocker)], "--out")

@@ -22,8 +22,8 @@ The schema (every key is listed; anything else is an error)::
 
     [solver]                       # optional
     method = "numeric"             # or "asymptotic"
-    points = 201                   # output points, uniform on [0, 1]
-    tol = 1e-8                     # numeric only
+    points = 201                   # output points, uniform on [0, 1], at most 1e6
+    tol = 1e-8                     # numeric only (an error with method = "asymptotic")
     max_nodes = 20000              # numeric only
 
 Values are taken exactly as given: integers are accepted where a real number is expected, nothing is
@@ -48,6 +48,7 @@ __all__ = ["load_toml", "problem_from_mapping", "problem_to_mapping", "dumps_tom
            "PROBLEM_KEYS", "SOLVER_KEYS", "DEFAULT_POINTS"]
 
 DEFAULT_POINTS = 201
+MAX_POINTS = 1_000_000  # output points; more is a typo, not a request
 
 PROBLEM_KEYS = ("epsilon", "end", "theta1_deg", "psi1_deg", "end_tangent", "kappa", "poisson_ratio",
                 "phi1_deg", "total_twist", "twisting_moment", "sigma", "depth", "branch", "start",
@@ -221,9 +222,10 @@ def _solver_table(s: Any) -> dict:
     method = s.get("method", "numeric")
     if method not in METHODS:
         raise InputError("solver.method", method, f"one of {', '.join(METHODS)}")
-    options: dict[str, Any] = {"method": method,
-                               "points": _integer("solver.points", s.get("points", DEFAULT_POINTS), 2),
-                               "solver": {}}
+    points = _integer("solver.points", s.get("points", DEFAULT_POINTS), 2)
+    if points > MAX_POINTS:
+        raise InputError("solver.points", points, f"an integer in [2, {MAX_POINTS}]")
+    options: dict[str, Any] = {"method": method, "points": points, "solver": {}}
     if "tol" in s:
         tol = _real("solver.tol", s["tol"])
         if not 0.0 < tol < 1.0:
@@ -231,13 +233,17 @@ def _solver_table(s: Any) -> dict:
         options["solver"]["tol"] = tol
     if "max_nodes" in s:
         options["solver"]["max_nodes"] = _integer("solver.max_nodes", s["max_nodes"], 2)
+    if method != "numeric":
+        for key in options["solver"]:
+            raise InputError(f"solver.{key}", s[key], "no value: it is an option of the numerical solver "
+                             f"only (solver.method = {method!r})")
     return options
 
 
 def solver_options(options: dict) -> dict:
-    """Keyword arguments for :func:`heavyrod.solve` from the options of :func:`problem_from_mapping`:
-    tol/max_nodes go to the numerical solver only (the asymptotic solution has no such knobs)."""
-    return dict(options["solver"]) if options["method"] == "numeric" else {}
+    """Keyword arguments for :func:`heavyrod.solve` from the options of :func:`problem_from_mapping`
+    (tol/max_nodes, numerical method only)."""
+    return dict(options["solver"])
 
 
 # -- the way back: problem -> mapping -> TOML text ----------------------------------------------------

@@ -33,7 +33,10 @@ def paper_command(
     if out.exists() and not out.is_dir():
         raise InputError("--out", str(out), "a folder (a file of that name exists)")
     with one_line_warnings():
-        result = reproduce(out, asymptotic=asymptotic, error_epsilons=epsilons)
+        try:
+            result = reproduce(out, asymptotic=asymptotic, error_epsilons=epsilons)
+        except OSError as exc:
+            raise InputError("--out", str(out), f"a writable folder ({exc.strerror or exc})") from None
     typer.echo(result.table, nl=False)
     for note in result.notes:
         typer.echo(f"note: {note}")

@@ -24,7 +24,7 @@ from ..io import write_json
 from ..report import compare_solutions, solution_document
 from .app import EXIT_NOT_CONVERGED, EXIT_OK, OneLineUsageErrors, app, input_errors_exit_2
 
-__all__ = ["solve_command", "compare_command", "one_line_warnings"]
+__all__ = ["solve_command", "compare_command", "one_line_warnings", "write_output"]
 
 _PROBLEM = "Problem (or a case file)"
 _SOLVER = "Solver and output"
@@ -113,6 +113,14 @@ def one_line_warnings():
                 print(f"heavyrod: warning: {' '.join(message.split())}", file=sys.stderr)
 
 
+def write_output(flag: str, path: str | Path, document: dict) -> None:
+    """write_json, with an unwritable path reported as bad input naming the flag (exit 2)."""
+    try:
+        write_json(path, document)
+    except OSError as exc:
+        raise InputError(flag, str(path), f"a writable file path ({exc.strerror or exc})") from None
+
+
 def _fmt(x) -> str:
     return "n/a" if x is None else f"{x:.6g}"
 
@@ -154,7 +162,7 @@ def solve_command(case: CaseFile = None, eps: Eps = None, kappa: Kappa = None, p
         solution = api.solve(problem, options["method"], **solver_options(options))
     doc = solution_document(solution, points=options["points"])
     if json_path is not None:
-        write_json(json_path, doc)
+        write_output("--json", json_path, doc)
     if json_path != "-":
         typer.echo(_summary(doc))
     raise typer.Exit(EXIT_OK if solution.success else EXIT_NOT_CONVERGED)
@@ -194,7 +202,7 @@ def compare_command(case: CaseFile = None, eps: Eps = None, kappa: Kappa = None,
         asymptotic = api.solve(problem, "asymptotic")
     doc = compare_solutions(numeric, asymptotic)
     if json_path is not None:
-        write_json(json_path, doc)
+        write_output("--json", json_path, doc)
     if json_path != "-":
         typer.echo(_compare_table(doc))
     raise typer.Exit(EXIT_OK if doc["converged"] else EXIT_NOT_CONVERGED)
