@@ -12,8 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from .config import problem_to_mapping
-from .errors import HeavyrodError
+from .config import MAX_POINTS, problem_to_mapping
+from .errors import HeavyrodError, InputError
 from .solution import RodSolution, sample_grid
 
 __all__ = ["solution_document", "solution_scalars", "compare_solutions", "clamp_moments", "end_tensions",
@@ -95,6 +95,8 @@ def solution_document(sol: RodSolution, points: int = 201) -> dict:
     """
     from . import __version__  # here, not at module level: heavyrod/__init__ may import this module
 
+    if isinstance(points, bool) or not isinstance(points, (int, np.integer)) or not 2 <= points <= MAX_POINTS:
+        raise InputError("points", points, f"an integer in [2, {MAX_POINTS}]")
     points = int(points)
     s = np.linspace(0.0, 1.0, points)
     diag = sol.diagnostics
