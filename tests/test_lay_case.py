@@ -223,3 +223,16 @@ def test_lay_setup_overrides_and_torque():
     # Q = K N' = K 2 pi Tw / L (Eq. 1_6 with Tw = N' L / 2 pi)
     assert_allclose(setup.problem.twist.total_twist,
                     1e4 * setup.scales.length / (2 * math.pi * case.torsional_stiffness), rtol=1e-12)
+
+
+@pytest.mark.parametrize("key, value", [
+    ("pipe.youngs_modulus", 10**400), ("vessel.yaw", -10**400), ("pipe.outer_diameter", 1e308),
+    ("pipe.wall_thickness", 1e-320), ("environment.water_depth", "1e308 km"), ("pipe.outer_diameter", {}),
+    ("vessel.stern_angle", [80]), ("vessel.top_clamp_position", "1 m"), ("allowables.tension", "1 m)"),
+    ("pipe.steel_density", "1 kg m m"), ("environment.gravity", "\x00"), ("seabed.model", 3),
+])
+def test_pathological_values_are_input_errors(key, value):
+    with pytest.raises(InputError) as info:
+        LayCase.from_mapping(with_value(PIPE, key, value))
+    assert "\n" not in str(info.value)
+    assert info.value.parameter.split("[")[0] in (key, key.split(".")[0])

@@ -197,8 +197,17 @@ class LayCase:
             name, value = self.vessel.touchdown_input
             raise InputError(f"vessel.{name}", value, "no such input with [seabed] model = 'clamped' "
                              "(it is the vessel input of model = 'touchdown')")
+        kind = self.section.kind
+        try:
+            positive = (self.mass_per_length, self.bending_stiffness, self.torsional_stiffness)
+            finite = self.displaced_mass_per_length
+        except (OverflowError, ZeroDivisionError):
+            positive, finite = (math.nan, math.nan, math.nan), math.nan
+        if not (all(math.isfinite(v) and v > 0 for v in positive) and math.isfinite(finite)):
+            raise InputError(kind, "m = {:.6g} kg/m, EI = {:.6g} N m^2, GJ = {:.6g} N m^2".format(*positive),
+                             f"[{kind}] sizes giving a finite mass, displacement and stiffness > 0 "
+                             "(check the orders of magnitude and units)")
         if not self.sigma < 1.0:
-            kind = self.section.kind
             raise InputError(kind, f"sigma = m_f/m = {self.sigma:.6g}",
                              f"a line that sinks, sigma < 1 (m = {self.mass_per_length:.6g} kg/m, displaced "
                              f"m_f = {self.displaced_mass_per_length:.6g} kg/m): make the {kind} heavier "

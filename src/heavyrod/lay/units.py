@@ -83,7 +83,10 @@ def si_value(key: str, value, dimension: str, *, minimum: float | None = None,
     """
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
         raise InputError(key, value, _expected(dimension))
-    si = _quantity(key, value, dimension) if isinstance(value, str) else float(value)
+    try:
+        si = _quantity(key, value, dimension) if isinstance(value, str) else float(value)
+    except OverflowError:  # a Python int beyond the float range
+        si = math.inf
     if not math.isfinite(si):
         raise InputError(key, value, _expected(dimension) + " (finite)")
     unit = DIMENSIONS[dimension] or "(dimensionless)"
