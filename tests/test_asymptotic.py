@@ -287,6 +287,20 @@ def test_large_epsilon_warns():
     assert sol.status is hr.Status.ASYMPTOTIC
 
 
+def test_warn_false_records_the_remarks_silently():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sol = solve(figure2(0.2), warn=False)
+    assert any("not small" in note for note in sol.diagnostics.notes)
+
+
+def test_unknown_options_and_bad_problem_are_input_errors():
+    with pytest.raises(hr.InputError, match="tol"):
+        hr.solve(figure2(0.01), method="asymptotic", tol=1e-8)
+    with pytest.raises(hr.InputError):
+        solve("not a problem")
+
+
 def test_compressive_branch_warns_and_reports_no_solution():
     with pytest.warns(ValidityWarning, match="compressive"):
         sol = solve(figure2(0.01, branch=hr.Branch.COMPRESSIVE))

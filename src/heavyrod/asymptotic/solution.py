@@ -13,7 +13,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..errors import HeavyrodError, ValidityWarning
+from ..errors import HeavyrodError, InputError, ValidityWarning
 from ..geometry import twist_rate_geometric
 from ..problem import Branch, RodProblem
 from ..solution import Checks, Diagnostics, RodSolution, Status, check_solution, layer_quadrature
@@ -281,21 +281,30 @@ class AsymptoticSolution(RodSolution):
         return Diagnostics(checks=checks, error_estimate=self.error_estimate, notes=self._notes)
 
 
-def _warn(notes: list[str], message: str) -> None:
-    notes.append(message)
-    warnings.warn(message, ValidityWarning, stacklevel=3)
-
-
-def solve(problem: RodProblem, **options) -> AsymptoticSolution:
+def solve(problem: RodProblem, *, warn: bool = True, **options) -> AsymptoticSolution:
     """The matched asymptotic solution of ``problem`` (Section 3), with the corrections of
-    docs/corrections.md.  No options are used at present (accepted for interface symmetry).
+    docs/corrections.md.
+
+    ``warn=False`` records the validity remarks in ``diagnostics.notes`` without issuing warnings
+    (for callers that use the composite internally, e.g. as an initial guess).  Any other option
+    (e.g. the numerical solver's ``tol``) is an :class:`~heavyrod.errors.InputError`.
 
     Warns (:class:`~heavyrod.errors.ValidityWarning`) for eps > 0.1, layers that are not thin, an outer
     catenary that bends on the layer scale (eps kappa_max > 0.3), a tangent near the vertical
     (rotation condition) and the compressive branch; returns ``Status.NO_SOLUTION``
     when C0 or the layer constants do not exist (never NaN).
     """
+    if not isinstance(problem, RodProblem):
+        raise InputError("problem", problem, "a heavyrod.RodProblem")
+    for name, value in options.items():
+        raise InputError(name, value, "no such option for the asymptotic method (its only option is warn)")
     notes: list[str] = []
+
+    def _warn(notes: list[str], message: str) -> None:
+        notes.append(message)
+        if warn:
+            warnings.warn(message, ValidityWarning, stacklevel=3)
+
     eps = problem.epsilon
     if eps > EPSILON_WARN:
         _warn(notes, f"epsilon = {eps:g} > {EPSILON_WARN:g} is not small: the asymptotic error "
