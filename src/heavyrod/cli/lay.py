@@ -76,8 +76,9 @@ def _print_summary(result: LayResult, summary: dict) -> None:
 @app.command("lay", cls=OneLineUsageErrors)
 @input_errors_exit_2
 def lay_command(
-    case: Annotated[Path, typer.Argument(help="TOML lay case: [pipe] or [cable], [environment], [vessel], ...",
-                                         show_default=False)],
+    case: Annotated[Path, typer.Argument(
+        help="TOML lay case: \\[pipe] or \\[cable], \\[environment], \\[vessel], ... (docs/lay.md).",
+        show_default=False)],
     json_path: Annotated[Optional[str], typer.Option("--json", metavar="PATH",
                                                      help="Write the summary as JSON ('-' = stdout).")] = None,
     csv_path: Annotated[Optional[str], typer.Option("--csv", metavar="PATH",
