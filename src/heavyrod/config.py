@@ -178,7 +178,7 @@ def problem_from_mapping(mapping: dict) -> tuple[RodProblem, dict]:
     p = _table("problem", top["problem"], PROBLEM_KEYS)
     for required in ("epsilon", "end"):
         if required not in p:
-            raise InputError(f"problem.{required}", None, "a value (this key is required)")
+            raise InputError(f"problem.{required}", None, "a value (required)")
     epsilon = _real("problem.epsilon", p["epsilon"])
     kappa = _kappa(p)
     kwargs: dict[str, Any] = {"epsilon": epsilon, "end": _triple("problem.end", p["end"]), "kappa": kappa}

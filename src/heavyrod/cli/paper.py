@@ -24,8 +24,12 @@ def paper_command(
         "--error-eps", metavar="E", help="epsilon of the error study (repeat the flag; default "
         + ", ".join(f"{e:g}" for e in DEFAULT_ERROR_EPSILONS) + ").")] = None,
 ) -> None:
-    """Reproduce Section 4: side/top views of Figures 2-5, a table of 2 pi Tw, C, end tensions and clamp
-    moments, and the asymptotic error versus epsilon."""
+    """Reproduce Section 4 of the paper: Figures 2-5, the table and the asymptotic error.
+
+    Side and top views of the four cases (numerical solid, two-term outer dashed, one-term inner
+    dotted), tension and moment plots, a table of 2 pi Tw, C, end tensions and clamp moments
+    (table.md, table.csv), and the asymptotic error versus epsilon (errors.png, errors.csv).
+    """
     epsilons = tuple(DEFAULT_ERROR_EPSILONS if error_eps is None else error_eps)
     for e in epsilons:
         if not 0.0 < e <= 0.3:
