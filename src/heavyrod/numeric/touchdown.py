@@ -49,6 +49,7 @@ _R, _T, _W, _PHI = slice(0, 3), slice(3, 6), slice(6, 9), 9
 _J = np.array([0.0, 1.0, 0.0])
 _CHECK_TOL = 1e-5       # a-posteriori checks (force / length units) above this flag CHECK_FAILED
 _EPS_START = 0.05       # continuation start when the direct solve fails
+_EPS_LATERAL = 1e-3     # out-of-plane continuation at epsilon >= this, then continuation in epsilon
 
 
 def _cross(a, b):
@@ -374,10 +375,11 @@ def _finish(sol: TouchdownSolution, t_start: float, notes: list[str], iterations
     return TouchdownSolution(problem, result, status, diag, td)
 
 
-def _continue(target: TouchdownProblem, start: TouchdownSolution, path, tol, max_nodes, notes):
-    """Walk ``path`` (a sequence of problems ending at ``target``) from ``start``; the step halves on
-    failure down to a minimum.  Returns (solution, iterations)."""
-    current, iterations = start, start.result.iterations
+def _continue(start: TouchdownSolution, path, tol, max_nodes, notes):
+    """Walk ``path`` (lambda in [0, 1] -> problem, path(1) the target) from ``start`` (solving path(0));
+    the step doubles on success and halves on failure, down to 1/64.  Returns (solution, Newton
+    iterations, reached the target)."""
+    current, iterations = start, 0
     lam, step = 0.0, 0.5
     while lam < 1.0:
         trial_lam = min(1.0, lam + step)
@@ -393,36 +395,50 @@ def _continue(target: TouchdownProblem, start: TouchdownSolution, path, tol, max
     return current, iterations, True
 
 
+def _epsilon_path(problem: TouchdownProblem, eps_from: float):
+    """lambda -> the problem at epsilon = eps_from^(1 - lambda) eps^lambda (geometric continuation)."""
+    log0, log1 = math.log(eps_from), math.log(problem.epsilon)
+    return lambda lam: problem if lam >= 1.0 else dataclasses.replace(problem, epsilon=math.exp(log0 + lam * (log1 - log0)))
+
+
 def solve_touchdown(problem: TouchdownProblem, *, tol: float = 1e-8, max_nodes: int = 100_000,
                     throw: bool = False) -> TouchdownSolution:
     """Solve a touchdown problem (module docstring).
 
-    Start: the planar matched asymptotic composite (:mod:`heavyrod.asymptotic.touchdown`).  If the
-    direct solve fails: continuation in epsilon from 0.05; out-of-plane inputs (lateral offset, yaw) are
-    reached by continuation from the planar solution.  ``tol`` is the collocation error target (scaled
-    by 1 + |y|); the result carries the independent checks in ``diagnostics`` and ``touchdown_checks``.
+    Path: the planar problem from the planar matched asymptotic composite
+    (:mod:`heavyrod.asymptotic.touchdown`), with continuation in epsilon from 0.05 if the direct solve
+    fails; out-of-plane inputs (lateral offset, yaw) by continuation from the planar solution, at
+    epsilon >= 1e-3 (where the lateral clamp layer at the TDP is still wide) and then by continuation
+    in epsilon.  ``tol`` is the collocation error target (scaled by 1 + |y|); the result carries the
+    independent checks in ``diagnostics`` and ``touchdown_checks``.
     """
     if not isinstance(problem, TouchdownProblem):
         raise InputError("problem", problem, "a heavyrod.touchdown.TouchdownProblem")
     t_start = time.perf_counter()
     notes: list[str] = []
-    planar = dataclasses.replace(problem, lateral_offset=0.0, psi1=0.0)
-    sol = _attempt(planar, _planar_guess(problem), tol, max_nodes)
-    iterations = sol.result.iterations
-    if not sol.result.success and problem.epsilon < _EPS_START:
+    eps_lateral = problem.epsilon if problem.planar else max(problem.epsilon, _EPS_LATERAL)
+    planar = dataclasses.replace(problem, lateral_offset=0.0, psi1=0.0, epsilon=eps_lateral)
+    sol = _attempt(planar, _planar_guess(planar), tol, max_nodes)
+    iterations, ok = sol.result.iterations, sol.result.success
+    if not ok and planar.epsilon < _EPS_START:
         notes.append(f"direct solve failed ({sol.result.status.name}); continuation in epsilon from {_EPS_START}")
         eps0 = dataclasses.replace(planar, epsilon=_EPS_START)
         start = _attempt(eps0, _planar_guess(eps0), tol, max_nodes)
+        iterations += start.result.iterations
         if start.result.success:
-            log0, log1 = math.log(_EPS_START), math.log(problem.epsilon)
-            sol, its, _ = _continue(planar, start, lambda lam: dataclasses.replace(
-                planar, epsilon=math.exp(log0 + lam * (log1 - log0))), tol, max_nodes, notes)
+            sol, its, ok = _continue(start, _epsilon_path(planar, _EPS_START), tol, max_nodes, notes)
             iterations += its
-    if sol.result.success and not problem.planar:
-        notes.append("out-of-plane inputs reached by continuation from the planar solution")
-        sol, its, _ = _continue(problem, sol, lambda lam: dataclasses.replace(
-            problem, lateral_offset=lam * problem.lateral_offset, psi1=lam * problem.psi1), tol, max_nodes, notes)
+    if ok and not problem.planar:
+        notes.append(f"out-of-plane inputs reached by continuation from the planar solution at epsilon = "
+                     f"{eps_lateral:g}")
+        target = dataclasses.replace(problem, epsilon=eps_lateral)
+        sol, its, ok = _continue(sol, lambda lam: dataclasses.replace(
+            target, lateral_offset=lam * problem.lateral_offset, psi1=lam * problem.psi1), tol, max_nodes, notes)
         iterations += its
+        if ok and eps_lateral > problem.epsilon:
+            notes.append(f"continuation in epsilon from {eps_lateral:g}")
+            sol, its, ok = _continue(sol, _epsilon_path(problem, eps_lateral), tol, max_nodes, notes)
+            iterations += its
     if sol.touchdown_problem != problem:
         # a failed continuation: the last solution belongs to an intermediate problem
         status = Status.CONTINUATION_FAILED if sol.result.success else sol.result.status
