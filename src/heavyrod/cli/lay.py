@@ -7,14 +7,16 @@ along the line, ``--plot PATH`` a figure.  Exit status: 0 converged, 2 bad input
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import TYPE_CHECKING, Annotated, Optional
 
 import typer
 
 from ..errors import InputError
 from ..io import write_json, write_text_atomic
-from ..lay import LAY_METHODS, LayCase, LayResult, analyse
 from .app import EXIT_NOT_CONVERGED, EXIT_OK, OneLineUsageErrors, app, input_errors_exit_2
+
+if TYPE_CHECKING:
+    from ..lay import LayResult
 
 __all__ = ["lay_command"]
 
@@ -91,6 +93,8 @@ def lay_command(
                                                   help="Uniform profile points (default 201).")] = None,
 ) -> None:
     """Pipe or cable lay analysis: the near-catenary set-up (Eqs. 47-49) solved with bending stiffness."""
+    from ..lay import LAY_METHODS, LayCase, analyse  # here: pint's unit registry takes a while to build
+
     if method is not None and method not in LAY_METHODS:
         raise InputError("--method", method, f"one of {', '.join(LAY_METHODS)}")
     if points is not None and not 2 <= points <= 100_000:
