@@ -163,7 +163,7 @@ def test_rerun_computes_only_missing_points_and_gives_the_same_dataset(tmp_path)
     store = PointStore(tmp_path / "r.nc.store")
     gone = sorted(store.keys())[:2]
     for key in gone:
-        (store.directory / "points" / key[:2] / f"{key}.json").unlink()
+        store.path(key).unlink()
     again = run_sweep(spec, tmp_path / "r.nc")
     assert (again.stats.computed, again.reused) == (2, 2)
     xr.testing.assert_equal(again.dataset.drop_vars(TIMING), first.drop_vars(TIMING))

@@ -17,13 +17,13 @@ import contextlib
 import logging
 import time
 import traceback
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from itertools import groupby
 from typing import Any, Callable, Iterator
 
 from ..errors import InputError
 from .kinds import KINDS, Kind
-from .spec import Point, SweepSpec
+from .spec import InvalidCase, Point, SweepSpec, build_cases
 from .store import ERROR, INVALID_INPUT, PointRecord, PointStore
 
 __all__ = ["plan_chunks", "run_point", "solve_chunk", "compute", "local_cluster", "connect",
@@ -64,15 +64,13 @@ def _record(key: str, outputs: dict, seconds: float) -> PointRecord:
                        outputs=outputs, seconds=seconds)
 
 
-def run_point(kind: Kind, key: str, mapping: dict, guess: Any = None) -> tuple[PointRecord, Any]:
-    """Build and run one point; never raises for a failed point (it is recorded).
-
-    Returns the record and the solution to warm-start the next point from (None if it failed)."""
+def run_point(kind: Kind, key: str, case: Any, guess: Any = None) -> tuple[PointRecord, Any]:
+    """Run one point's case object (an :class:`InvalidCase` is recorded as such); never raises for a
+    failed point (it is recorded).  Returns the record and the solution to warm-start the next point
+    from (None if it failed)."""
     t0 = time.perf_counter()
-    try:
-        case = kind.build(mapping)
-    except InputError as exc:
-        return PointRecord(key, INVALID_INPUT, False, str(exc), seconds=time.perf_counter() - t0), None
+    if isinstance(case, InvalidCase):
+        return PointRecord(key, INVALID_INPUT, False, case.message), None
     attempts = (guess, None) if guess is not None else (None,)
     for attempt in attempts:
         try:
@@ -90,18 +88,18 @@ def run_point(kind: Kind, key: str, mapping: dict, guess: Any = None) -> tuple[P
     return record, solution
 
 
-def solve_chunk(kind_name: str, items: list[tuple[str, dict]], warm_start: bool,
+def solve_chunk(kind_name: str, items: list[tuple[str, Any]], warm_start: bool,
                 store_dir: str | None = None,
                 on_record: Callable[[PointRecord], None] | None = None) -> list[PointRecord]:
-    """Solve the points ``items`` = [(key, raw mapping), ...] in order (the task of one chunk).
+    """Solve the points ``items`` = [(key, case object), ...] in order (the task of one chunk).
 
     With ``store_dir`` each record is persisted as soon as it is finished."""
     kind = KINDS[kind_name]
     store = None if store_dir is None else PointStore(store_dir)
     guess = None
     records = []
-    for key, mapping in items:
-        record, solution = run_point(kind, key, mapping, guess if warm_start else None)
+    for key, case in items:
+        record, solution = run_point(kind, key, case, guess if warm_start else None)
         guess = solution
         if store is not None:
             store.save(record)
@@ -109,6 +107,11 @@ def solve_chunk(kind_name: str, items: list[tuple[str, dict]], warm_start: bool,
             on_record(record)
         records.append(record)
     return records
+
+
+def _items(spec: SweepSpec, chunk: list[Point]) -> list[tuple[str, Any]]:
+    """(key, case object) of each point of a chunk, from the spec's validated cases."""
+    return [(p.key, spec.cases[p.key]) for p in chunk]
 
 
 @dataclass(frozen=True)
@@ -132,11 +135,13 @@ def compute(spec: SweepSpec, store: PointStore, *, client=None, worker_writes: b
     chunk as it completes.  ``on_record`` is called per point in-process, ``on_chunk`` per chunk.
     Returns the records computed now (key -> record) and the :class:`ComputeStats`."""
     chunks = plan_chunks(spec, store.keys())
+    if not spec.cases:
+        spec = replace(spec, cases=build_cases(spec))
     records: dict[str, PointRecord] = {}
     lost = 0
     if client is None:
         for chunk in chunks:
-            done = solve_chunk(spec.kind, [(p.key, p.mapping) for p in chunk], spec.warm_start,
+            done = solve_chunk(spec.kind, _items(spec, chunk), spec.warm_start,
                                str(store.directory), on_record)
             records.update((r.key, r) for r in done)
             if on_chunk is not None:
@@ -146,7 +151,7 @@ def compute(spec: SweepSpec, store: PointStore, *, client=None, worker_writes: b
         if worker_writes is None:
             worker_writes = _is_local(client)
         store_dir = str(store.directory) if worker_writes else None
-        futures = {client.submit(solve_chunk, spec.kind, [(p.key, p.mapping) for p in chunk], spec.warm_start,
+        futures = {client.submit(solve_chunk, spec.kind, _items(spec, chunk), spec.warm_start,
                                  store_dir, key=f"heavyrod-sweep-{chunk[0].key}", retries=retries,
                                  pure=False): chunk for chunk in chunks}
         for future in as_completed(futures):

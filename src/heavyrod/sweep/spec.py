@@ -37,16 +37,17 @@ import itertools
 import json
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Iterator, Mapping
 
 import numpy as np
 
 from ..errors import InputError
 from .kinds import KINDS, infer_kind
 
-__all__ = ["Axis", "Dimension", "Point", "SweepSpec", "load_sweep"]
+__all__ = ["Axis", "Dimension", "InvalidCase", "Point", "SweepSpec", "build_cases", "load_sweep",
+           "spec_from_mapping"]
 
 _SWEEP_KEYS = ("kind", "base", "warm_start", "chunk_size", "invalid_points", "description")
 _TOP_KEYS = ("sweep", "base", "axes", "cases")
@@ -99,6 +100,13 @@ class Point:
 
 
 @dataclass(frozen=True)
+class InvalidCase:
+    """A point whose case object could not be built (``invalid_points = "record"``): the message."""
+
+    message: str
+
+
+@dataclass(frozen=True)
 class SweepSpec:
     """A validated sweep (see the module docstring for the file format).
 
@@ -112,6 +120,9 @@ class SweepSpec:
     invalid_points : ``"error"`` or ``"record"`` (see the module docstring).
     source_text : the sweep file's contents (provenance), or the JSON of the mapping.
     description : free text.
+    cases : the case object of every point by point key, built once when the sweep is validated
+        (:func:`build_cases`) and shipped to the engine, or an :class:`InvalidCase` for a point
+        recorded as invalid; empty when the spec was made by hand (the engine then builds them).
     """
 
     kind: str
@@ -122,6 +133,7 @@ class SweepSpec:
     invalid_points: str = "error"
     source_text: str = ""
     description: str = ""
+    cases: Mapping[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -403,23 +415,28 @@ def spec_from_mapping(mapping: dict, *, base_dir: str | os.PathLike | None = Non
                      else json.dumps(mapping, sort_keys=True, default=str))
     if spec.size > _MAX_POINTS:
         raise InputError("axes", spec.shape, f"a sweep of at most {_MAX_POINTS} points ({spec.size} given)")
-    validate_points(spec)
-    return spec
+    return replace(spec, cases=build_cases(spec))
 
 
-def validate_points(spec: SweepSpec) -> None:
-    """Build every point's case object; with ``invalid_points = "error"``, the first failure is an
-    InputError that names the key, the value and the sweep point."""
-    if spec.invalid_points != "error":
-        return
+def build_cases(spec: SweepSpec) -> dict[str, Any]:
+    """Build every point's case object (point key -> case): the validation of the sweep before any
+    work.  With ``invalid_points = "error"`` the first failure is an InputError naming the key, the
+    value and the sweep point; with ``"record"`` it becomes an :class:`InvalidCase`."""
     build = KINDS[spec.kind].build
+    cases: dict[str, Any] = {}
     for point in spec.points():
+        if point.key in cases:
+            continue
         try:
-            build(point.mapping)
+            cases[point.key] = build(point.mapping)
         except InputError as exc:
+            if spec.invalid_points == "record":
+                cases[point.key] = InvalidCase(str(exc))
+                continue
             where = ", ".join(f"{k} = {v!r}" for k, v in point.overrides)
             raise InputError(exc.parameter, exc.value, f"{exc.expected} [at the sweep point {where}; set "
                              f"sweep.invalid_points = 'record' to record such points instead]") from None
+    return cases
 
 
 def load_sweep(path: str | os.PathLike) -> SweepSpec:

@@ -69,7 +69,8 @@ class PointStore:
     def __post_init__(self):
         object.__setattr__(self, "directory", Path(self.directory))
 
-    def _path(self, key: str) -> Path:
+    def path(self, key: str) -> Path:
+        """The file of the point ``key``."""
         return self.directory / "points" / key[:2] / f"{key}.json"
 
     def keys(self) -> set[str]:
@@ -83,10 +84,10 @@ class PointStore:
         """The stored record, or None if the point is not stored (or its file is unreadable, which an
         atomic write never leaves, so it is recomputed)."""
         try:
-            return PointRecord.from_json(json.loads(self._path(key).read_text(encoding="utf-8")))
+            return PointRecord.from_json(json.loads(self.path(key).read_text(encoding="utf-8")))
         except (OSError, ValueError, KeyError, TypeError):
             return None
 
     def save(self, record: PointRecord) -> None:
         """Write one point atomically (a complete file or none; non-finite numbers become null)."""
-        write_json(self._path(record.key), record.to_json())
+        write_json(self.path(record.key), record.to_json())

@@ -1,0 +1,118 @@
+"""Sweeps across processes: in-process vs a local Dask cluster (loopback only), a worker killed during
+a run, and a ``heavyrod sweep`` process killed and resumed with the same command."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import xarray as xr
+from numpy.testing import assert_allclose
+
+from heavyrod.sweep import PointStore, load_sweep, local_cluster, run_sweep, spec_from_mapping
+
+# numeric solves of the near-catenary (Figure 4) geometry: ~0.1 s a point
+BASE = {"problem": {"epsilon": 0.05, "kappa": 0.75, "end": [0.42176, 0.84352, 0.1], "theta1_deg": 80.0,
+                    "psi1_deg": 90.0, "phi1_deg": 0.0},
+        "solver": {"method": "numeric"}}
+AXES = {"problem.epsilon": [0.03, 0.05], "problem.theta1_deg": [74.0, 76.0, 78.0, 80.0, 82.0, 84.0]}
+TIMING = ("point_seconds", "solve_seconds")
+
+
+def assert_same_results(a: xr.Dataset, b: xr.Dataset, rtol: float = 1e-10) -> None:
+    """Same variables, same labels, numbers equal to round-off (processes may differ in BLAS threads)."""
+    assert set(a.data_vars) == set(b.data_vars)
+    for name in a.variables:
+        if name in TIMING:
+            continue
+        x, y = a[name].values, b[name].values
+        if np.issubdtype(x.dtype, np.floating):
+            assert_allclose(x, y, rtol=rtol, atol=1e-14, equal_nan=True, err_msg=name)
+        else:
+            assert (x == y).all(), name
+
+
+@pytest.fixture(scope="module")
+def spec():
+    return spec_from_mapping({"sweep": {"chunk_size": 1}, "base": BASE, "axes": AXES})
+
+
+@pytest.fixture(scope="module")
+def serial(spec, tmp_path_factory):
+    return run_sweep(spec, None, store=tmp_path_factory.mktemp("serial")).dataset
+
+
+@pytest.fixture(scope="module")
+def client():
+    with local_cluster(2, dashboard=False) as client:
+        yield client
+
+
+def test_local_cluster_gives_the_serial_results(spec, serial, client, tmp_path):
+    outcome = run_sweep(spec, tmp_path / "r.nc", client=client)
+    assert outcome.stats.computed == spec.size and outcome.stats.lost == 0
+    assert serial["converged"].all()
+    assert_same_results(outcome.dataset, serial)
+    assert len(PointStore(tmp_path / "r.nc.store").keys()) == spec.size    # written by the workers
+
+
+class _KillOnFirstChunk:
+    """A progress 'bar' that kills one busy worker process (by pid) when the first chunk arrives."""
+
+    def __init__(self, client):
+        self.client, self.killed = client, None
+
+    def __call__(self, total, initial):
+        return self
+
+    def update(self, n):
+        if self.killed is None:
+            pids = self.client.run(os.getpid)
+            busy = [w for w, tasks in self.client.processing().items() if tasks] or list(pids)
+            self.killed = pids[busy[0]]
+            os.kill(self.killed, signal.SIGKILL)
+
+    def close(self):
+        pass
+
+
+def test_a_worker_killed_mid_sweep_still_completes(spec, serial, client, tmp_path):
+    bar = _KillOnFirstChunk(client)
+    outcome = run_sweep(spec, None, store=tmp_path / "store", client=client, progress=bar)
+    assert bar.killed is not None
+    assert outcome.stats.lost == 0 and outcome.stats.computed == spec.size
+    assert_same_results(outcome.dataset, serial)
+
+
+def test_killed_sweep_resumes_with_the_same_command(serial, tmp_path):
+    rows = "\n".join(f'"{k}" = {v}' for k, v in AXES.items())
+    problem = "\n".join(f"{k} = {v!r}" for k, v in BASE["problem"].items())
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text(f'[sweep]\nkind = "problem"\n[base.problem]\n{problem}\n[base.solver]\nmethod = "numeric"\n'
+                     f"[axes]\n{rows}\n")
+    spec = load_sweep(sweep)
+    out = tmp_path / "r.nc"
+    command = [sys.executable, "-c", "from heavyrod.cli import main; main()", "sweep", str(sweep), "--out", str(out)]
+    store = PointStore(tmp_path / "r.nc.store")
+    log = tmp_path / "killed.log"
+    with log.open("w") as fh:
+        proc = subprocess.Popen(command, stdout=fh, stderr=subprocess.STDOUT)
+    try:
+        deadline = time.monotonic() + 120
+        while len(store.keys()) < 3 and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.02)
+    finally:
+        proc.kill()
+        proc.wait()
+    kept = {key: store.path(key).stat().st_mtime_ns for key in store.keys()}
+    assert 3 <= len(kept) < spec.size and not out.exists(), (len(kept), log.read_text())
+    assert all(store.load(key) is not None for key in kept)                      # only complete files
+    rerun = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert rerun.returncode == 0, rerun.stderr
+    assert f"computed {spec.size - len(kept)}, reused {len(kept)}" in rerun.stderr, (len(kept), rerun.stderr)
+    assert all(store.path(key).stat().st_mtime_ns == t for key, t in kept.items())   # not recomputed
+    assert_same_results(xr.load_dataset(out, engine="h5netcdf"), serial)
