@@ -152,8 +152,8 @@ def _sagbend(sol):
 
 
 def test_sagbend_maximum_is_inside_the_span_and_converges_with_refinement():
-    coarse = solve_touchdown(problem(0.0035), tol=1e-5)
-    fine = solve_touchdown(problem(0.0035), tol=1e-10)
+    coarse = solve_touchdown(problem(0.0035), tol=1e-4, mesh_density=0.5)
+    fine = solve_touchdown(problem(0.0035), tol=1e-10, mesh_density=4.0)
     assert fine.diagnostics.n_nodes > coarse.diagnostics.n_nodes
     (s_c, M_c), (s_f, M_f) = _sagbend(coarse), _sagbend(fine)
     assert 0.0 < s_f < 0.2 * fine.suspended_length

@@ -89,7 +89,7 @@ def test_positions_are_arclengths_from_the_tdp(pipe_results):
 
 def test_sagbend_maximum_converges_with_refinement():
     case = LayCase.from_mapping(touchdown_mapping())
-    coarse, fine = (analyse(case, tol=t).summary() for t in (1e-5, 1e-10))
+    coarse, fine = (analyse(case, tol=t, mesh_density=d).summary() for t, d in ((1e-4, 0.5), (1e-10, 4.0)))
     assert_allclose(coarse["max_sagbend_moment_position"], fine["max_sagbend_moment_position"], rtol=2e-3)
     assert_allclose(coarse["max_sagbend_moment"], fine["max_sagbend_moment"], rtol=1e-5)
 

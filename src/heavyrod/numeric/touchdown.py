@@ -336,16 +336,18 @@ def _solution_guess(solution: TouchdownSolution, problem: TouchdownProblem):
 
 
 # -- the solver --------------------------------------------------------------------------------------
-def _mesh(problem: TouchdownProblem, p) -> np.ndarray:
+def _mesh(problem: TouchdownProblem, p, density: float) -> np.ndarray:
+    """Initial mesh graded into both end layers (widths eps/sqrt(H) and eps/sqrt(T_top) in s), steps
+    divided by ``density``."""
     system = TouchdownSystem(problem)
     C, _, ell = system.unpack(p)
-    return graded_mesh(problem.epsilon * ell**-1.5, C / ell)
+    return graded_mesh(problem.epsilon * ell**-1.5, C / ell, outer_step=0.05 / density, layer_step=0.5 / density)
 
 
-def _attempt(problem: TouchdownProblem, guess, tol: float, max_nodes: int) -> TouchdownSolution:
+def _attempt(problem: TouchdownProblem, guess, tol: float, max_nodes: int, density: float = 1.0) -> TouchdownSolution:
     state, p = guess
     system = TouchdownSystem(problem)
-    x = _mesh(problem, p)
+    x = _mesh(problem, p, density)
     result = solve_collocation(system.fun, system.bc, x, state, p, fun_jac=system.fun_jac,
                                bc_jac=system.bc_jac, tol=tol, max_nodes=max_nodes)
     return TouchdownSolution(problem, result, result.status, None)
@@ -402,15 +404,16 @@ def _epsilon_path(problem: TouchdownProblem, eps_from: float):
 
 
 def solve_touchdown(problem: TouchdownProblem, *, tol: float = 1e-8, max_nodes: int = 100_000,
-                    throw: bool = False) -> TouchdownSolution:
+                    mesh_density: float = 1.0, throw: bool = False) -> TouchdownSolution:
     """Solve a touchdown problem (module docstring).
 
     Path: the planar problem from the planar matched asymptotic composite
     (:mod:`heavyrod.asymptotic.touchdown`), with continuation in epsilon from 0.05 if the direct solve
     fails; out-of-plane inputs (lateral offset, yaw) by continuation from the planar solution, at
     epsilon >= 1e-3 (where the lateral clamp layer at the TDP is still wide) and then by continuation
-    in epsilon.  ``tol`` is the collocation error target (scaled by 1 + |y|); the result carries the
-    independent checks in ``diagnostics`` and ``touchdown_checks``.
+    in epsilon.  ``tol`` is the collocation error target (scaled by 1 + |y|); ``mesh_density``
+    multiplies the node density of the initial mesh of the final solve (refinement studies).  The
+    result carries the independent checks in ``diagnostics`` and ``touchdown_checks``.
     """
     if not isinstance(problem, TouchdownProblem):
         raise InputError("problem", problem, "a heavyrod.touchdown.TouchdownProblem")
@@ -418,7 +421,7 @@ def solve_touchdown(problem: TouchdownProblem, *, tol: float = 1e-8, max_nodes: 
     notes: list[str] = []
     eps_lateral = problem.epsilon if problem.planar else max(problem.epsilon, _EPS_LATERAL)
     planar = dataclasses.replace(problem, lateral_offset=0.0, psi1=0.0, epsilon=eps_lateral)
-    sol = _attempt(planar, _planar_guess(planar), tol, max_nodes)
+    sol = _attempt(planar, _planar_guess(planar), tol, max_nodes, mesh_density if planar == problem else 1.0)
     iterations, ok = sol.result.iterations, sol.result.success
     if not ok and planar.epsilon < _EPS_START:
         notes.append(f"direct solve failed ({sol.result.status.name}); continuation in epsilon from {_EPS_START}")
