@@ -46,6 +46,7 @@ _ROWS = [
     ("sigma", "sigma = m_f/m", 1.0, ""),
     ("kappa", "kappa = K/B", 1.0, ""),
 ]
+_ROUND_OFF = 1e-14  # |twist| below this (relative to its scale) is displayed as 0
 _UTILISATION = [("tension_utilisation", "tension"), ("bending_strain_utilisation", "bending strain"),
                 ("bend_radius_utilisation", "min bend radius")]
 
@@ -62,6 +63,9 @@ def _print_summary(result: LayResult, summary: dict) -> None:
     table.add_column("unit")
     for key, label, scale, unit in _ROWS:
         value = summary.get(key)
+        if key in ("twisting_moment", "total_twist") and value is not None and abs(value) < _ROUND_OFF * abs(
+                summary["moment_scale"] if key == "twisting_moment" else 1.0):
+            value = 0.0  # round-off of a planar, untwisted solve: show it as the zero it is
         table.add_row(label, "n/a" if value is None else f"{value * scale:.6g}", unit)
     for key, value in summary.items():  # model-specific extras (e.g. the touchdown point)
         if key in result.extra and isinstance(value, (int, float)) and not isinstance(value, bool):
