@@ -174,7 +174,7 @@ class RodProblem:
             set_(self, "branch", Branch(self.branch))
         except ValueError:
             raise InputError("branch", self.branch, "'tensile' or 'compressive'") from None
-        chord = float(np.linalg.norm(np.subtract(self.end, self.start)))
+        chord = math.hypot(*(e - s for e, s in zip(self.end, self.start)))  # no overflow warning
         if not chord < _REACH_MAX:
             raise InputError("end", self.end,
                              f"a point at distance < 1 from the start {self.start} (the rod has length 1; "
