@@ -136,6 +136,15 @@ def test_malformed_files_name_the_file(tmp_path, content, why):
     assert str(path) in str(info.value) and why in str(info.value)
 
 
+@pytest.mark.parametrize("text", ["a = " + "[" * 5000 + "]" * 5000, "a = " + "{b = " * 5000 + "1" + "}" * 5000])
+def test_deeply_nested_file_is_an_input_error(tmp_path, text):
+    path = tmp_path / "deep.toml"
+    path.write_text(text)
+    with pytest.raises(InputError) as info:
+        load_toml(path)
+    assert str(path) in str(info.value)
+
+
 def test_missing_file_and_directory(tmp_path):
     for path in (tmp_path / "missing.toml", tmp_path):
         with pytest.raises(InputError) as info:

@@ -76,6 +76,8 @@ def load_toml(path: str | os.PathLike) -> dict:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InputError("case file", str(path), f"valid TOML ({exc})") from None
+    except RecursionError:  # tomllib recurses per nesting level of arrays and inline tables
+        raise InputError("case file", str(path), "a TOML file without absurdly deep nesting") from None
 
 
 # -- typed getters: each names the key, the value and the expectation ------------------------------
