@@ -12,6 +12,7 @@ from .errors import ConvergenceError, HeavyrodError, InputError, ValidityWarning
 from .problem import Branch, RodProblem, SpecifiedRotation, SpecifiedTorque, kappa_from_poisson
 from .scales import Scales
 from .solution import Checks, Diagnostics, RodSolution, Status, check_solution
+from .touchdown import TouchdownProblem, solve_touchdown
 
 try:
     __version__ = version("heavyrod")
@@ -21,5 +22,6 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 __all__ = [
     "Branch", "Checks", "ConvergenceError", "Diagnostics", "HeavyrodError", "InputError", "METHODS",
     "RodProblem", "RodSolution", "Scales", "SpecifiedRotation", "SpecifiedTorque", "Status",
-    "ValidityWarning", "check_solution", "kappa_from_poisson", "solve", "__version__",
+    "TouchdownProblem", "ValidityWarning", "check_solution", "kappa_from_poisson", "solve", "solve_touchdown",
+    "__version__",
 ]

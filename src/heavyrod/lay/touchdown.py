@@ -108,8 +108,6 @@ def _extra(case: LayCase, problem: TouchdownProblem, ref: Scales, sol: Touchdown
         curvature = float(np.linalg.norm(sol.derivative(s_peak, 2))) / scales.length
         out.update(max_sagbend_moment=M_peak * scales.moment, max_sagbend_moment_position=s_peak * scales.length,
                    max_sagbend_strain=curvature * case.section.strain_diameter / 2.0)
-    if sol.touchdown_checks is not None:
-        out["tdp_curvature_residual"] = sol.touchdown_checks.tdp_curvature
     return out
 
 
