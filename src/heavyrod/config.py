@@ -251,8 +251,8 @@ def solver_options(options: dict) -> dict:
 # -- the way back: problem -> mapping -> TOML text ----------------------------------------------------
 def problem_to_mapping(problem: RodProblem, options: dict | None = None) -> dict:
     """The case-file mapping of ``problem`` (and ``options``); :func:`problem_from_mapping` of the
-    result reproduces ``problem`` exactly (the tangent is written as a vector, the angles as
-    ``theta1_deg``/``psi1_deg`` for the reader)."""
+    result reproduces ``problem`` exactly: the clamp tangent is written as the vector ``end_tangent``
+    (degrees would not round-trip bit for bit); only phi1 passes through degrees (``phi1_deg``)."""
     p: dict[str, Any] = {"epsilon": problem.epsilon, "end": list(problem.end),
                          "end_tangent": list(problem.end_tangent), "kappa": problem.kappa,
                          "sigma": problem.sigma, "branch": problem.branch.value,
