@@ -299,6 +299,8 @@ def test_unknown_options_and_bad_problem_are_input_errors():
         hr.solve(figure2(0.01), method="asymptotic", tol=1e-8)
     with pytest.raises(hr.InputError):
         solve("not a problem")
+    with pytest.raises(hr.InputError, match="nu"):
+        solve(figure2(0.01)).derivative(0.5, 4)
 
 
 def test_compressive_branch_warns_and_reports_no_solution():

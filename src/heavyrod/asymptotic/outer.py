@@ -196,13 +196,20 @@ class OuterExpansion:
         return -self.alpha * out
 
     def _K(self, s) -> np.ndarray:
-        """The printed Eq. (19) without (X1, Y1, Z1): -alpha [int v v^T/W^3 - int 1/W] C1, shape (3, m)."""
-        c_x, _, c_z = self.C0
+        """The printed Eq. (19) without (X1, Y1, Z1): -alpha [int v v^T/W^3 - int 1/W] C1, shape (3, m).
+
+        I1, I2, I3 are evaluated inline from one W (same formulas as :func:`I1`, :func:`I2`, :func:`I3`).
+        """
+        c_x, c_y, c_z = self.C0
         d_x, d_y, d_z = self.C1
-        i1, i2, i3 = I1(s, self.C0), I2(s, self.C0), I3(s, self.C0)
+        H2 = c_x * c_x + c_z * c_z
+        p = np.asarray(s, float) - c_y
+        i2 = 1.0 / np.sqrt(H2 + p * p)
+        i1 = p * i2 / H2
+        i3 = np.arcsinh(p / math.sqrt(H2)) - p * i2
         a, ax = self.alpha, self.alpha * c_x          # the printed |c_x| is alpha c_x
         return np.stack([(-ax * c_z * d_z + a * c_z**2 * d_x) * i1 - ax * d_y * i2 + a * d_x * i3,
-                         a * (c_x**2 + c_z**2) * d_y * i1 - (a * c_z * d_z + ax * d_x) * i2,
+                         a * H2 * d_y * i1 - (a * c_z * d_z + ax * d_x) * i2,
                          (-ax * c_z * d_x + a * c_x**2 * d_z) * i1 - a * c_z * d_y * i2 + a * d_z * i3])
 
     def R1(self, s, nu: int = 0) -> np.ndarray:

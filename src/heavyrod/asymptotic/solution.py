@@ -1,7 +1,7 @@
 """The matched asymptotic solution of Section 3 as a :class:`~heavyrod.solution.RodSolution`.
 
 :func:`solve` builds C0 (Eq. 44_1), the two clamp layers (Eqs. 34-39, with the corrected roots of
-Eqs. 35/39), C1 and R1 (Eqs. 43_2, 44_2, 19) in closed form -- tens of microseconds -- and returns an
+Eqs. 35/39), C1 and R1 (Eqs. 43_2, 44_2, 19) in closed form (well under a millisecond) and returns an
 :class:`AsymptoticSolution` whose ``derivative(s, nu)`` is the uniformly valid composite
 (:mod:`heavyrod.asymptotic.composite`).  Diagnostics and the twist quadrature are computed lazily.
 """
@@ -202,6 +202,8 @@ class AsymptoticSolution(RodSolution):
 
     def derivative(self, s, nu: int = 0) -> np.ndarray:
         """d^nu R_c/ds^nu of the composite, shape (3, m) for array s or (3,) for scalar s; nu = 0..3."""
+        if nu not in (0, 1, 2, 3):
+            raise InputError("nu", nu, "a derivative order 0, 1, 2 or 3")
         scalar = np.ndim(s) == 0
         if self.outer_expansion is None:
             out = self.R0(s, nu)
@@ -260,15 +262,19 @@ class AsymptoticSolution(RodSolution):
     def error_estimate(self) -> float | None:
         """Estimate of max_s |R - R_c|: eps^2 times the scale of the neglected O(eps^2) terms.
 
-        ``3 eps^2 (2 (1 + kappa_max) + |C1|/W_min)``, with kappa_max = H/W_min^2 the largest curvature of
-        the outer catenary and |C1|/W_min a bound on |R1'| (Eq. 18).  Calibrated against the numerical
-        solution (docs/asymptotics.md): it exceeded the actual error in every case tried.
+        ``eps^2 [6 (1 + kappa_max) + 3 |C1|/W_min + kappa_max/W_min]``, with kappa_max = H/W_min^2 the
+        largest curvature of the outer catenary, W_min its smallest tension, |C1|/W_min a bound on
+        |R1'| (Eq. 18), and kappa_max/W_min the size of the outer O(eps^2) term where the catenary is
+        sharply curved (the bending term eps^2 R0^(4)/T integrated twice over the radius of curvature).
+        Calibrated against the numerical solution (docs/asymptotics.md): it exceeded the actual error
+        in every case tried.
         """
         outer = self.outer_expansion
         if outer is None:
             return None
-        scale = 2.0 * (1.0 + outer.curvature_max) + float(np.linalg.norm(outer.C1)) / outer.W_min
-        return 3.0 * self.epsilon**2 * scale
+        kappa, W = outer.curvature_max, outer.W_min
+        scale = 6.0 * (1.0 + kappa) + 3.0 * float(np.linalg.norm(outer.C1)) / W + kappa / W
+        return self.epsilon**2 * scale
 
     @cached_property
     def diagnostics(self) -> Diagnostics:
