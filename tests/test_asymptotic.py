@@ -262,7 +262,7 @@ def test_leading_order_twist_agrees_with_eq5_on_the_composite(sol):
     diffs = [abs((a := solve(make(eps))).total_twist_composite - a.total_twist) for eps in (0.004, 0.002)]
     assert diffs[1] < 0.7 * diffs[0]
     assert diffs[1] < 0.01
-    assert solve(make(0.05)).total_twist == sol.total_twist          # eps-independent
+    assert solve(make(0.03), warn=False).total_twist == sol.total_twist          # eps-independent
 
 
 def test_specified_torque_keeps_the_given_twist():
@@ -282,8 +282,10 @@ def test_status_and_interface():
 
 
 def test_large_epsilon_warns():
-    with pytest.warns(ValidityWarning, match="not small"):
+    with pytest.warns(ValidityWarning) as record:
         sol = solve(figure2(0.2))
+    messages = " ".join(str(w.message) for w in record)
+    assert "not small" in messages and "not thin" in messages
     assert sol.status is hr.Status.ASYMPTOTIC
 
 
@@ -334,7 +336,7 @@ def test_antiparallel_clamp_tangent_reports_no_solution():
 
 def test_outer_curvature_on_the_layer_scale_warns():
     """A short horizontal span makes the catenary's lowest point sharply curved (kappa = 1/H)."""
-    problem = hr.RodProblem.from_angles(0.02, (0.05, 0.1, 0.0), 0.0, 0.0)
+    problem = hr.RodProblem.from_angles(0.02, (0.05, 0.1, 0.0), 0.0, 0.0, twist=hr.SpecifiedTorque(0.0))
     with pytest.warns(ValidityWarning, match="outer curvature"):
         sol = solve(problem)
     assert sol.epsilon * sol.outer_expansion.curvature_max > 0.3
