@@ -236,3 +236,21 @@ def test_pathological_values_are_input_errors(key, value):
         LayCase.from_mapping(with_value(PIPE, key, value))
     assert "\n" not in str(info.value)
     assert info.value.parameter.split("[")[0] in (key, key.split(".")[0])
+
+
+@pytest.mark.parametrize("key, value, named", [
+    ("vessel.stern_angle", 1e-92, "vessel.stern_angle"), ("vessel.stern_angle", 5e-324, "vessel.stern_angle"),
+    ("vessel.stern_angle", "89.9999999999 deg", "vessel.stern_angle"),
+    ("environment.water_depth", 1.7976931348623155e308, "environment.water_depth"),
+    ("environment.gravity", 1e308, "pipe"), ("pipe.contents_density", 1e300, "pipe"),
+])
+def test_core_range_errors_name_the_config_key(key, value, named):
+    """Extreme inputs push a dimensionless group out of the core's range: the error names the key."""
+    with pytest.raises(InputError) as info:
+        LayCase.from_mapping(with_value(PIPE, key, value))
+    assert info.value.parameter == named, str(info.value)
+
+
+def test_near_catenary_height_has_no_cancellation_for_small_stern_angles():
+    cat = NearCatenary.from_stern_angle(1e-9)  # beta = 1e9: sqrt(1 + beta^2) - beta = 1/(2 beta) (1 - ...)
+    assert_allclose(cat.a2, 0.5e-9, rtol=1e-12)

@@ -24,6 +24,8 @@ from ..errors import InputError
 
 __all__ = ["NearCatenary"]
 
+_BETA_RANGE = (1e-300, 1e300)  # a1, a2 and L = D/a2 stay representable floats
+
 
 @dataclass(frozen=True)
 class NearCatenary:
@@ -35,8 +37,10 @@ class NearCatenary:
     beta: float
 
     def __post_init__(self):
-        if not (math.isfinite(self.beta) and self.beta > 0):
-            raise InputError("beta", self.beta, "a finite number > 0")
+        lo, hi = _BETA_RANGE
+        if not (math.isfinite(self.beta) and lo < self.beta < hi):
+            raise InputError("beta", self.beta, f"a number in ({lo:g}, {hi:g}) (a stern angle not within "
+                             "1e-300 rad of 0 or 90 deg)")
 
     @classmethod
     def from_stern_angle(cls, theta1: float) -> "NearCatenary":
@@ -64,8 +68,9 @@ class NearCatenary:
 
     @property
     def a2(self) -> float:
-        """Height sqrt(1 + beta^2) - beta, Eq. (48)_3."""
-        return math.hypot(1.0, self.beta) - self.beta
+        """Height sqrt(1 + beta^2) - beta, Eq. (48)_3, evaluated as 1/(sqrt(1 + beta^2) + beta)
+        (no cancellation for large beta, i.e. small stern angles)."""
+        return 1.0 / (math.hypot(1.0, self.beta) + self.beta)
 
     @property
     def top_tension(self) -> float:

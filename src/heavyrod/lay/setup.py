@@ -13,6 +13,7 @@ and a3 = lateral offset / L.  The clamp tangent B1 comes from the stern angle th
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,7 +54,41 @@ class LaySetup:
 
 
 def lay_setup(case: LayCase) -> LaySetup:
-    """The :class:`LaySetup` of ``case`` (module docstring)."""
+    """The :class:`LaySetup` of ``case`` (module docstring).
+
+    An InputError of the dimensionless core (a group out of range for extreme inputs) is re-raised
+    naming the config key it comes from, with the core's explanation."""
+    try:
+        return _setup(case)
+    except InputError as exc:
+        key, value = _config_key(case, exc.parameter)
+        if key is None:
+            raise
+        raise InputError(key, value, f"{exc.expected} [from {exc.parameter} = {exc.value!r} of the "
+                         "dimensionless problem]") from None
+
+
+def _config_key(case: LayCase, parameter: str):
+    """(config key, its SI value) responsible for a core parameter, or (None, None) for config keys."""
+    vessel, kind = case.vessel, case.section.kind
+    if "." in parameter or parameter in ("pipe", "cable"):
+        return None, None
+    length_key = "environment.water_depth" if vessel.suspended_length is None else "vessel.suspended_length"
+    stiffness_key = "cable.bending_stiffness" if kind == "cable" else "pipe"
+    keys = {
+        "beta": "vessel.stern_angle", "theta1": "vessel.stern_angle", "end_tangent": "vessel.stern_angle",
+        "psi1": "vessel.yaw", "phi1": "vessel.clamp_rotation", "twisting_moment": "vessel.clamp_torque",
+        "total_twist": "vessel.clamp_torque", "a2": "vessel.suspended_length", "length": length_key,
+        "depth": "environment.water_depth", "submerged_weight": kind, "bending_stiffness": stiffness_key,
+        "epsilon": stiffness_key, "kappa": "cable.torsional_stiffness" if kind == "cable" else "pipe.poisson_ratio",
+    }
+    key = keys.get(parameter, kind)
+    table, _, name = key.partition(".")
+    source = {"vessel": vessel, "environment": case.environment}.get(table, case.section)
+    return key, getattr(source, name, None) if name else f"m = {case.mass_per_length:.6g} kg/m"
+
+
+def _setup(case: LayCase) -> LaySetup:
     vessel, depth = case.vessel, case.environment.water_depth
     if vessel.suspended_length is None:
         catenary = NearCatenary.from_stern_angle(vessel.stern_angle)
@@ -79,6 +114,10 @@ def lay_setup(case: LayCase) -> LaySetup:
     except InputError as exc:
         if exc.parameter != "end":
             raise
+        if catenary is not None and not math.hypot(catenary.a1, catenary.a2) < 1.0:
+            raise InputError("vessel.stern_angle", vessel.stern_angle,
+                             "a stern angle whose catenary is not straight to round-off (a1^2 + a2^2 < 1 in "
+                             f"floating point; here beta = {catenary.beta:.3g})") from None
         raise InputError(end_key, end_value,
                          f"a top clamp the line of length {length:.6g} m can reach (the straight distance "
                          f"from the sea-floor end must be less than the suspended length)") from None
