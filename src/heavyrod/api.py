@@ -1,6 +1,8 @@
 """One entry point: :func:`solve` a :class:`~heavyrod.problem.RodProblem` by either method."""
 from __future__ import annotations
 
+import inspect
+
 from .errors import InputError
 from .problem import RodProblem
 from .solution import RodSolution
@@ -27,4 +29,10 @@ def solve(problem: RodProblem, method: str = "numeric", **options) -> RodSolutio
         from .asymptotic import solve as _solve
     else:
         raise InputError("method", method, f"one of {', '.join(METHODS)}")
+    params = inspect.signature(_solve).parameters
+    if not any(p.kind is p.VAR_KEYWORD for p in params.values()):
+        known = [n for n, p in params.items() if p.kind is p.KEYWORD_ONLY]
+        for name, value in options.items():
+            if name not in known:
+                raise InputError(name, value, f"an option of the {method} method ({', '.join(known) or 'none'})")
     return _solve(problem, **options)

@@ -15,6 +15,14 @@ into one of the :class:`Outcome` classes -- the property of issue 7 is that only
 * typed error: a heavyrod error raised for a feasible problem (the solvers report, they do not throw);
 * unexpected exception: anything else (a traceback), or a case that exceeded its time limit (timeout).
 
+For the asymptotic solution (``--method asymptotic``, :func:`assess_asymptotic`) the property is
+issue 7's: where it succeeds without a :class:`~heavyrod.errors.ValidityWarning` and epsilon <=
+:data:`AGREEMENT_EPSILON`, it agrees with a converged numerical solution within its documented error
+estimate (``diagnostics.error_estimate`` = epsilon^2 times a geometry factor, see
+:meth:`heavyrod.asymptotic.solution.AsymptoticSolution.error_estimate`); where it does not succeed,
+it has warned.  A larger disagreement is a silent wrong answer; a failure without a warning is one
+too.  ``badness`` is then max |R_num - R_asy| / error_estimate.
+
 Command line::
 
     python -m heavyrod.campaign --cases 10000 --out docs/reliability.md [--method numeric] [--seed 0]
@@ -40,13 +48,14 @@ from typing import Iterator, Sequence
 
 import numpy as np
 
-from .errors import HeavyrodError
+from .errors import HeavyrodError, ValidityWarning
 from .io import write_text_atomic
 from .problem import Branch, RodProblem, SpecifiedRotation, SpecifiedTorque
 from .solution import RodSolution, check_solution, sample_grid
 
 __all__ = ["N_COORDINATES", "EPSILON_RANGE", "REACH_RANGE", "THETA_MAX", "TWIST_MAX", "CHECK_TOLERANCES",
-           "Outcome", "CaseResult", "problem_from_unit", "sample_units", "assess", "run_case",
+           "AGREEMENT_EPSILON", "Outcome", "CaseResult", "problem_from_unit", "sample_units", "assess",
+           "assess_asymptotic", "run_case",
            "CampaignSummary", "run_campaign", "main"]
 
 # -- the feasible input space -------------------------------------------------------------------------
@@ -210,9 +219,43 @@ def _time_limit(seconds: float | None):
         signal.signal(signal.SIGALRM, previous)
 
 
+AGREEMENT_EPSILON = 0.01
+"""The asymptotic solution is compared with the numerical one for epsilon up to this value."""
+
+
+def assess_asymptotic(problem: RodProblem, warned: bool, **numeric_options) -> tuple[Outcome, str, float]:
+    """Solve ``problem`` asymptotically (the caller records warnings; ``warned`` is a callable telling
+    whether a ValidityWarning was issued so far) and classify it (module docstring)."""
+    from .api import solve
+
+    sol = solve(problem, method="asymptotic")
+    if not sol.success:
+        if not warned():
+            return Outcome.SILENT_WRONG, f"{sol.status.name} without a ValidityWarning", math.inf
+        return Outcome.CLEAN_FAILURE, f"{sol.status.name}: {sol.message}", 0.0
+    bad = _finite_everywhere(sol)
+    if bad is not None:
+        return Outcome.NAN_LEAK, f"non-finite {bad} in a result marked {sol.status.name}", math.inf
+    estimate = sol.diagnostics.error_estimate
+    if warned() or problem.epsilon > AGREEMENT_EPSILON:
+        return Outcome.CONVERGED, f"not compared (warned: {warned()}), estimate {estimate!r}", 0.0
+    if estimate is None or not (math.isfinite(estimate) and estimate > 0):
+        return Outcome.NAN_LEAK, f"error estimate {estimate!r} in a valid asymptotic solution", math.inf
+    ref = solve(problem, method="numeric", **numeric_options)
+    if not ref.converged:
+        return Outcome.CONVERGED, f"not compared (numeric {ref.status.name}), estimate {estimate:.2e}", 0.0
+    s = sample_grid(problem.epsilon, n=2001, n_layer=200)
+    error = float(np.max(np.linalg.norm(ref.derivative(s) - sol.derivative(s), axis=0)))
+    ratio = error / estimate
+    detail = (f"max|R_num - R_asy| = {error:.2e} = {error / problem.epsilon**2:.3g} eps^2, estimate "
+              f"{estimate:.2e} (ratio {ratio:.3g})")
+    return (Outcome.SILENT_WRONG if ratio > 1.0 else Outcome.CONVERGED), detail, ratio
+
+
 def run_case(problem: RodProblem, method: str = "numeric", *, index: int = -1, unit: Sequence[float] = (),
              timeout: float | None = None, **options) -> CaseResult:
-    """Solve ``problem`` with ``heavyrod.solve(problem, method, **options)`` and :func:`assess` it.
+    """Solve ``problem`` with ``heavyrod.solve(problem, method, **options)`` and :func:`assess` it
+    (``method="asymptotic"``: :func:`assess_asymptotic`, ``options`` go to the numerical reference).
 
     Never raises for a solver failure: exceptions and timeouts become outcomes.  Warnings raised by
     the solver are recorded (their categories), ValidityWarning included.
@@ -225,8 +268,12 @@ def run_case(problem: RodProblem, method: str = "numeric", *, index: int = -1, u
         warnings.simplefilter("always")
         try:
             with _time_limit(timeout):
-                sol = solve(problem, method=method, **options)
-                outcome, detail, badness = assess(sol)
+                if method == "asymptotic":
+                    outcome, detail, badness = assess_asymptotic(
+                        problem, lambda: any(issubclass(w.category, ValidityWarning) for w in caught), **options)
+                else:
+                    sol = solve(problem, method=method, **options)
+                    outcome, detail, badness = assess(sol)
         except _Timeout:
             outcome, detail, badness = Outcome.UNEXPECTED, f"timeout after {timeout:g} s", math.inf
         except HeavyrodError as exc:
