@@ -85,3 +85,16 @@ def test_error_orders_against_numeric(make):
     fit = np.polyfit(EPSILONS, Tw, 2)
     assert abs(fit[-1] - rows[0]["Tw0"]) < 1e-4
     assert np.all(np.abs(Tw - rows[0]["Tw0"]) < 2 * EPSILONS)
+
+
+GENERAL = [((-0.3, 0.1, 0.4), 0.3, 2.0, 0.5), ((0.5, -0.3, -0.2), -0.4, -1.0, 0.0), ((0.2, 0.5, 0.3), 0.9, 0.4, -1.0)]
+
+
+@pytest.mark.parametrize("case", [pytest.param(c, marks=pytest.mark.slow) if i else c for i, c in enumerate(GENERAL)])
+def test_closed_form_twist_is_the_eps_to_0_limit_for_general_geometries(case):
+    """2 pi Tw0 (closed form, any phi1) = numerical 2 pi Tw extrapolated to eps -> 0 (quadratic fit)."""
+    end, theta1, psi1, phi1 = case
+    eps = np.array([0.004, 0.002, 0.001])
+    problems = [hr.RodProblem.from_angles(e, end, theta1, psi1, twist=hr.SpecifiedRotation(phi1)) for e in eps]
+    Tw = [numeric.solve(p).total_twist for p in problems]
+    assert abs(np.polyfit(eps, Tw, 2)[-1] - asymptotic_solve(problems[-1]).total_twist) < 1e-4
