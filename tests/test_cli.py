@@ -135,9 +135,9 @@ def test_compare_prints_and_writes_differences(tmp_path):
 
 def test_paper_command_writes_its_files(tmp_path):
     out = tmp_path / "paper"
-    result = _run(["paper", "--out", str(out), "--error-eps", "0.05", "--error-eps", "0.02"], 0)
+    result = _run(["paper", "--out", str(out), "--error-eps", "0.05", "--error-eps", "0.02", "--dpi", "40"], 0)
     assert "figure5" in result.stdout
-    for name in ("figure2.png", "figure3.png", "figure4.png", "figure5.png", "figure2_forces.png",
+    for name in ("figure2.png", "figure3.png", "figure4.png", "figure5.png", "figure2_forces.png", "figure5_layers.png",
                  "table.md", "table.csv", "errors.png", "errors.csv", "paper.json"):
         assert (out / name).stat().st_size > 0, name
     assert (out / "figure2.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -175,15 +175,16 @@ def _has_composite(sol) -> bool:
 
 
 def reproduce(out: str | os.PathLike, *, asymptotic: bool = True,
-              error_epsilons=DEFAULT_ERROR_EPSILONS, tol: float = 1e-8) -> PaperResult:
+              error_epsilons=DEFAULT_ERROR_EPSILONS, tol: float = 1e-8, dpi: int = 150) -> PaperResult:
     """Reproduce Section 4 into the folder ``out``.
 
     Writes ``figureN.png`` (side and top views; numerical solid, two-term outer dashed, one-term inner
-    dotted), ``figureN_forces.png`` (tension and moment along s), ``table.md`` / ``table.csv`` (2 pi Tw,
+    dotted), ``figureN_layers.png`` (close-ups of both clamp layers), ``figureN_forces.png`` (tension and moment along s), ``table.md`` / ``table.csv`` (2 pi Tw,
     C, end tensions and clamp moments per case and method) and, with ``asymptotic``, ``errors.png`` /
     ``errors.csv`` (the asymptotic errors at ``error_epsilons``) and ``paper.json`` (all of it).
+    Figures are rendered at ``dpi``.
     """
-    from .plotting import forces_figure, rod_views, save_figure
+    from .plotting import forces_figure, layer_views, rod_views, save_figure
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -206,17 +207,18 @@ def reproduce(out: str | os.PathLike, *, asymptotic: bool = True,
                 result.notes.append(f"{case.name}: no asymptotic overlay ({asy.status.name})")
         overlay = asy if _has_composite(asy) else None
         for suffix, fig in (("", rod_views(numeric, overlay, title=case.caption)),
+                            ("_layers", layer_views(numeric, overlay, title=case.caption)),
                             ("_forces", forces_figure([numeric] + ([overlay] if overlay else []),
                                                       title=case.caption))):
             path = out / f"{case.name}{suffix}.png"
-            save_figure(fig, path)
+            save_figure(fig, path, dpi=dpi)
             result.files.append(path)
     for name, text in (("table.md", _markdown(result.rows)), ("table.csv", _csv(result.rows, _COLUMNS))):
         write_text_atomic(out / name, text)
         result.files.append(out / name)
     if asymptotic and error_epsilons:
         result.error_epsilons = tuple(sorted(float(e) for e in error_epsilons))
-        _error_study(result, solve_both, out)
+        _error_study(result, solve_both, out, dpi)
     write_json(out / "paper.json", {"converged": result.converged, "rows": result.rows,
                                     "error_epsilons": list(result.error_epsilons), "errors": result.errors,
                                     "notes": result.notes})
@@ -224,7 +226,7 @@ def reproduce(out: str | os.PathLike, *, asymptotic: bool = True,
     return result
 
 
-def _error_study(result: PaperResult, solve_both, out: Path) -> None:
+def _error_study(result: PaperResult, solve_both, out: Path, dpi: int) -> None:
     from .plotting import error_figure, save_figure
 
     rows = []
@@ -243,6 +245,6 @@ def _error_study(result: PaperResult, solve_both, out: Path) -> None:
               "near-catenary": "Figures 4/5 family: near-catenary a2 = 2 a1"}
     panels = {titles[family]: {_ERROR_LABELS[k]: np.asarray(v) for k, v in result.errors[family].items()}
               for family in FAMILIES}
-    save_figure(error_figure(result.error_epsilons, panels), out / "errors.png")
+    save_figure(error_figure(result.error_epsilons, panels), out / "errors.png", dpi=dpi)
     write_text_atomic(out / "errors.csv", _csv(rows, ["family", "epsilon", *_ERROR_LABELS.values()]))
     result.files += [out / "errors.png", out / "errors.csv"]

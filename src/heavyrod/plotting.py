@@ -16,7 +16,8 @@ import numpy as np
 from .io import write_bytes_atomic
 from .solution import RodSolution, sample_grid
 
-__all__ = ["Curve", "asymptotic_curves", "rod_views", "forces_figure", "error_figure", "save_figure"]
+__all__ = ["Curve", "asymptotic_curves", "rod_views", "layer_views", "forces_figure", "error_figure",
+           "save_figure"]
 
 _STYLE = {"numeric": dict(color="k", linestyle="-", linewidth=1.6),
           "outer": dict(color="tab:blue", linestyle="--", linewidth=1.4, dashes=(7, 3)),
@@ -80,6 +81,47 @@ def rod_views(numeric: RodSolution | None = None, asymptotic: RodSolution | None
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True, linewidth=0.4, alpha=0.5)
     axes[0].legend(loc="best", fontsize="small")
+    if title:
+        fig.suptitle(title, fontsize="medium")
+    return fig
+
+
+def _clamp_window(sol: RodSolution, end: int) -> np.ndarray:
+    """Arclengths covering about 6 layer widths eps/sqrt|F| at the clamp s = ``end`` (0 or 1), F = s j - C
+    the force the rod carries there (Eq. 10 without the shear; its size sets the layer width)."""
+    force = float(np.linalg.norm(np.array([0.0, float(end), 0.0]) - np.asarray(sol.C, float)))
+    extent = min(0.5, 6.0 * sol.problem.epsilon / max(np.sqrt(force), 0.05))
+    s = np.linspace(0.0, extent, 600)
+    return s if end == 0 else 1.0 - s
+
+
+def layer_views(numeric: RodSolution, asymptotic: RodSolution | None = None, *, title: str | None = None):
+    """Close-ups of both clamp layers (rows: s = 0, s = 1; columns: side view X-Y, top view X-Z), same
+    line styles as :func:`rod_views`; the window spans about 6 layer widths."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(10.0, 8.0), layout="constrained")
+    axes = fig.subplots(2, 2)
+    for row, end in enumerate((0, 1)):
+        s = _clamp_window(numeric, end)
+        curves = [Curve(numeric.position(s), "numeric", "numerical")]
+        if asymptotic is not None and getattr(asymptotic, "outer_expansion", None) is not None:
+            inner = asymptotic.inner_bottom(s) if end == 0 else asymptotic.inner_top(s)
+            curves += [Curve(asymptotic.outer(s), "outer", "two-term outer"),
+                       Curve(inner, "inner", "one-term inner")]
+        ref = curves[0].points
+        for col, (k, name) in enumerate(((1, "Y"), (2, "Z"))):
+            ax = axes[row, col]
+            for c in curves:
+                ax.plot(c.points[0], c.points[k], label=c.label, **_STYLE[c.role])
+            half = 0.55 * max(np.ptp(ref[0]), np.ptp(ref[k]), 1e-6)  # a square window: equal aspect
+            cx, cy = 0.5 * (ref[0].min() + ref[0].max()), 0.5 * (ref[k].min() + ref[k].max())
+            ax.set_xlim(cx - half, cx + half)
+            ax.set_ylim(cy - half, cy + half)
+            ax.set(xlabel="X", ylabel=name, title=f"clamp s = {end}: {'side' if k == 1 else 'top'} view")
+            ax.set_aspect("equal", adjustable="box")
+            ax.grid(True, linewidth=0.4, alpha=0.5)
+    axes[0, 0].legend(loc="best", fontsize="small")
     if title:
         fig.suptitle(title, fontsize="medium")
     return fig

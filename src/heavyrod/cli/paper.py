@@ -23,6 +23,7 @@ def paper_command(
     error_eps: Annotated[Optional[list[float]], typer.Option(
         "--error-eps", metavar="E", help="epsilon of the error study (repeat the flag; default "
         + ", ".join(f"{e:g}" for e in DEFAULT_ERROR_EPSILONS) + ").")] = None,
+    dpi: Annotated[int, typer.Option("--dpi", metavar="N", help="Resolution of the PNG figures.")] = 150,
 ) -> None:
     """Reproduce Section 4 of the paper: Figures 2-5, the table and the asymptotic error.
 
@@ -34,11 +35,13 @@ def paper_command(
     for e in epsilons:
         if not 0.0 < e <= 0.3:
             raise InputError("--error-eps", e, "a number in (0, 0.3]")
+    if not 20 <= dpi <= 1200:
+        raise InputError("--dpi", dpi, "an integer in [20, 1200]")
     if out.exists() and not out.is_dir():
         raise InputError("--out", str(out), "a folder (a file of that name exists)")
     with one_line_warnings():
         try:
-            result = reproduce(out, asymptotic=asymptotic, error_epsilons=epsilons)
+            result = reproduce(out, asymptotic=asymptotic, error_epsilons=epsilons, dpi=dpi)
         except OSError as exc:
             raise InputError("--out", str(out), f"a writable folder ({exc.strerror or exc})") from None
     typer.echo(result.table, nl=False)
