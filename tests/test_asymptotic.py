@@ -60,6 +60,9 @@ def test_R0_satisfies_eq15_1_unit_speed_and_end_conditions(sol):
     assert_allclose(np.linalg.norm(t, axis=0), 1, atol=1e-14)
     assert_allclose(sol.R0(np.array([0.0, 1.0])).T, [sol.problem.A0, sol.problem.A1], atol=1e-12)
     assert np.all(T0 > 0)                                                # tensile branch
+    assert_allclose(sol.outer_expansion.tension0(s), T0, atol=1e-14)
+    chi = sol.outer_expansion.chi                                        # plane angle after Eq. (16)
+    assert_allclose(np.tan(chi), (sol.problem.A1[2] - sol.problem.A0[2]) / (sol.problem.A1[0] - sol.problem.A0[0]))
 
 
 @pytest.mark.parametrize("nu", [1, 2, 3])
