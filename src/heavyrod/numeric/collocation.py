@@ -464,8 +464,9 @@ def _newton(prob, x, z: _State, tab, tol: float, max_iterations: int, omega: flo
     Shampine 2001, Sec. 4): a step ``lambda`` is accepted when the sum of squares drops by the factor
     1 - 2 armijo lambda; after ``n_trials`` halvings the smallest step is taken.
 
-    Converged when the scaled max-norm ``nu`` of the correction is below ``tol``, or when after a full
-    step the quadratic prediction ``safety omega nu^2`` of the next one is; ``omega`` (the observed
+    Converged when the scaled max-norm ``nu`` of the correction is below ``tol`` (or stagnates below
+    100 tol: round-off), or when after a full step the quadratic prediction ``safety omega nu^2`` of the
+    next one is; ``omega`` (the observed
     ratio nu_(k+1)/nu_k^2, or the caller's estimate from a previous mesh) is returned for reuse.
     """
     with np.errstate(all="ignore"):
@@ -485,7 +486,8 @@ def _newton(prob, x, z: _State, tab, tol: float, max_iterations: int, omega: flo
         nu = _norm(dz, z)
         if nu_prev is not None and nu_prev > 0.0:
             omega = max(nu / nu_prev**2, 1.0)
-        converged = nu <= tol
+        # converged, or stagnating at the round-off level (within 100 tol, no longer halving)
+        converged = nu <= tol or (nu_prev is not None and nu <= 100.0 * tol and nu > 0.5 * nu_prev)
         lam = 1.0
         for trial_no in range(n_trials + 1):
             trial = z.axpy(lam, dz)

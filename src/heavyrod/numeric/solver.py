@@ -27,6 +27,7 @@ __all__ = ["solve", "CONTINUATION_START"]
 
 CONTINUATION_START = 0.3       # epsilon where the Hermite guess starts the continuation
 _CONTINUATION_TOL = 1e-5       # accuracy of the intermediate continuation steps
+_NEWTON_FAILURES = (Status.MAX_ITERATIONS, Status.SINGULAR, Status.NOT_FINITE)   # continuation may help
 _CHECK_FACTOR = 1e3            # a check this many times the tolerance is a failure (CHECK_FAILED) ...
 _CHECK_FLOOR = 1e-6            # ... or above this, whichever is larger (the check's own quadrature errors)
 
@@ -67,9 +68,9 @@ def solve(problem: RodProblem, *, tol: float = 1e-8, max_nodes: int = 20000,
     result = None
     if guess is not None:
         result = _collocate(problem, guess, **options)
-        if not result.success:
+        if result.status in _NEWTON_FAILURES:
             notes.append(f"solve from the initial guess failed ({result.status.name}); trying continuation")
-    if result is None or not result.success:
+    if result is None or result.status in _NEWTON_FAILURES:
         result = _continuation(problem, notes, **options)
     return _finish(problem, result, notes, start, tol, throw)
 

@@ -32,11 +32,12 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ConvergenceError, InputError
+from ..errors import ConvergenceError, InputError, ValidityWarning
 from ..problem import RodProblem, SpecifiedTorque
 from ..solution import Checks, Diagnostics, RodSolution, Status, check_solution
 from ..touchdown import TouchdownProblem
@@ -249,8 +250,9 @@ class TouchdownSolution(RodSolution):
         try:
             self.problem = touchdown_problem.equivalent_problem(ell, self.tdp_position)
         except InputError:
-            # a failed solve with an impossible length: keep the interface usable, the status says it
-            self.problem = touchdown_problem.equivalent_problem(touchdown_problem.reference_catenary.span_length, 0.0)
+            # a failed solve with an impossible length: keep the interface usable (a reachable length),
+            # the status says it failed
+            self.problem = touchdown_problem.equivalent_problem(2.0 * np.linalg.norm(touchdown_problem.A1) + 1.0, 0.0)
         self.C = self.C_reference / ell
         self.status = status
         self.diagnostics = diagnostics
@@ -306,7 +308,9 @@ def _planar_guess(problem: TouchdownProblem):
     planar = dataclasses.replace(problem, lateral_offset=0.0, psi1=0.0)
     if planar.vessel_input_given is False:
         planar = dataclasses.replace(planar, top_tension=problem.vessel_input[1])
-    asy = touchdown_asymptotics(planar)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ValidityWarning)  # a leading-order start is still a start
+        asy = touchdown_asymptotics(planar)
     s, R, t, dt = asy.table()
     ell = asy.suspended_length
     x = s / ell
