@@ -151,3 +151,11 @@ def test_warnings_are_one_line_each():
     lines = result.stderr.strip().splitlines()
     assert lines and all(line.startswith("heavyrod: warning: ") for line in lines)
     assert any("epsilon = 0.2" in line for line in lines)
+
+
+@pytest.mark.parametrize("case", sorted(p.name for p in EXAMPLES.glob("*.toml")))
+def test_every_shipped_example_solves(case, tmp_path):
+    path = tmp_path / "doc.json"
+    _run(["solve", str(EXAMPLES / case), "--json", str(path)], 0)
+    doc = _strict_json(path.read_text())
+    assert doc["converged"] and doc["max_residual"] < 1e-6 and doc["checks"]["bc_residual"] < 1e-8
