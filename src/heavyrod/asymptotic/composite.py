@@ -29,8 +29,11 @@ def composite(outer: OuterExpansion, bottom: ClampLayer, top: ClampLayer, epsilo
     """d^nu R_c/ds^nu at arclengths s (shape (m,)) -> shape (3, m), nu = 0..3."""
     s = np.atleast_1d(np.asarray(s, float))
     scale = epsilon ** (1 - nu)
-    return (outer.two_term(s, epsilon, nu) + scale * bottom.correction(s / epsilon, nu)
-            + (-1) ** nu * scale * top.correction((1.0 - s) / epsilon, nu))
+    out = outer.R0(s, nu)
+    out += epsilon * outer.R1(s, nu)                    # in place: fewer (3, m) temporaries
+    out += scale * bottom.correction(s / epsilon, nu)
+    out += (-1) ** nu * scale * top.correction((1.0 - s) / epsilon, nu)
+    return out
 
 
 def common_bottom(outer: OuterExpansion, bottom: ClampLayer, epsilon: float, s, nu: int = 0) -> np.ndarray:

@@ -186,14 +186,13 @@ class OuterExpansion:
             W_0 = math.hypot(H, c_y)
             a = self.alpha
             return self.A0[:, None] + np.stack([a * c_x * F, -a * (W - W_0), a * c_z * F])
-        # v = s j - C0 is linear in s; Leibniz on v W^-1.
-        v = np.stack([np.full_like(s, -c_x), p, np.full_like(s, -c_z)])
-        w = _inverse_W_powers(p, H2, 1, nu - 1)
+        # v = s j - C0 = p j - (c_x, 0, c_z): R0' = -alpha [j (p W^-1) - (c_x, 0, c_z) W^-1], Leibniz in
+        # the scalar factors (p is linear in s).
         k = nu - 1
-        out = v * w[k]
-        if k >= 1:
-            out = out + k * _J[:, None] * w[k - 1]
-        return -self.alpha * out
+        w = _inverse_W_powers(p, H2, 1, k)
+        pw = p * w[k] + k * w[k - 1] if k >= 1 else p * w[0]
+        a = -self.alpha
+        return np.stack([-a * c_x * w[k], a * pw, -a * c_z * w[k]])
 
     def _K(self, s) -> np.ndarray:
         """The printed Eq. (19) without (X1, Y1, Z1): -alpha [int v v^T/W^3 - int 1/W] C1, shape (3, m).
@@ -217,23 +216,25 @@ class OuterExpansion:
         s = np.atleast_1d(np.asarray(s, float))
         if nu == 0:
             return self.R1_start[:, None] + self._K(s) - self._K(np.array([0.0]))
-        # Eq. (18) with T0 = -alpha W: R1' = -alpha [(C1.v) v - W^2 C1] W^-3; the bracket n(s) is a
-        # quadratic polynomial in s, so Leibniz needs n, n', n'' and (W^-3)^(k).
+        # Eq. (18) with T0 = -alpha W: R1' = -alpha [(C1.v) v W^-3 - C1 W^-1].  With v = p j - h,
+        # h = (c_x, 0, c_z), g = C1.h: (C1.v) v = (d_y p^2 - g p) j + (g - d_y p) h, so
+        # R1' = -alpha [j A + h B - C1 W^-1] with A = (d_y p^2 - g p) W^-3, B = (g - d_y p) W^-3:
+        # scalar Leibniz products of quadratic polynomials in p (dp/ds = 1) and W^-3, W^-1.
         c_x, c_y, c_z = self.C0
         H2 = c_x * c_x + c_z * c_z
         p = s - c_y
-        C1 = self.C1
-        v = np.stack([np.full_like(s, -c_x), p, np.full_like(s, -c_z)])
-        cv = C1 @ v
-        W2 = H2 + p * p
-        n = [v * cv - C1[:, None] * W2,
-             _J[:, None] * cv + v * C1[1] - 2.0 * C1[:, None] * p,
-             2.0 * C1[1] * _J[:, None] - 2.0 * C1[:, None] * np.ones_like(s)]
-        w = _inverse_W_powers(p, H2, 3, nu - 1)
+        d_x, d_y, d_z = self.C1
+        g = d_x * c_x + d_z * c_z
         k = nu - 1
+        w3 = _inverse_W_powers(p, H2, 3, k)
+        w1 = _inverse_W_powers(p, H2, 1, k)
+        poly_A = [d_y * p * p - g * p, 2.0 * d_y * p - g, 2.0 * d_y]
+        poly_B = [g - d_y * p, -d_y, 0.0]
         binom = [1, k, k * (k - 1) // 2]
-        out = sum(binom[i] * n[i] * w[k - i] for i in range(k + 1))
-        return -self.alpha * out
+        A = sum(binom[i] * poly_A[i] * w3[k - i] for i in range(k + 1))
+        B = sum(binom[i] * poly_B[i] * w3[k - i] for i in range(k + 1))
+        a = -self.alpha
+        return np.stack([a * (c_x * B - d_x * w1[k]), a * (A - d_y * w1[k]), a * (c_z * B - d_z * w1[k])])
 
     def two_term(self, s, epsilon: float, nu: int = 0) -> np.ndarray:
         """d^nu/ds^nu of the two-term outer solution R0 + epsilon R1, shape (3, m)."""

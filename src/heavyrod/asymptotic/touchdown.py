@@ -26,13 +26,14 @@ Everything is dimensionless with the problem's reference length (:mod:`heavyrod.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import root
+from scipy.optimize import brentq, root
 from scipy.special import lambertw
 
-from ..errors import InputError
+from ..errors import InputError, ValidityWarning
 from ..touchdown import TouchdownProblem
 
 __all__ = ["TouchdownAsymptotics", "touchdown_asymptotics"]
@@ -53,14 +54,12 @@ def _span(eps: float, H: float, u: float, theta1: float) -> float:
 
 
 def _equations(problem: TouchdownProblem, eps: float):
-    """Residuals F(H, u) of the clamp height and of the vessel input, to O(eps)."""
+    """Residuals F(log H, log u) of the clamp height and of the vessel input, to O(eps)."""
     d, th = problem.clamp_height, problem.theta1
     name, value = problem.vessel_input
 
     def F(z):
-        H, u = z
-        if not (H > 0 and u > 0):
-            return [1e3, 1e3]
+        H, u = np.exp(z)
         height = math.hypot(H, u) - H + _vessel_layer_shift(eps, H, u, th)[1] - d
         if name == "top_tension":
             extra = u * math.sin(th) + H * math.cos(th) + problem._hydrostatic_top - value
@@ -68,9 +67,33 @@ def _equations(problem: TouchdownProblem, eps: float):
             extra = H - value
         else:
             extra = _span(eps, H, u, th) - value
-        return [height, extra]
+        return [height / d, extra / value]
 
     return F
+
+
+def _leading_order(problem: TouchdownProblem) -> tuple[float, float]:
+    """(H, u) of the bending-free catenary through the clamp height with the vessel input: a monotone
+    scalar equation for H with u = sqrt(d (2H + d)) (Eq. 47).  The constructor's checks guarantee a root."""
+    d, th = problem.clamp_height, problem.theta1
+    name, value = problem.vessel_input
+
+    def span(H):
+        return math.sqrt(d * (2.0 * H + d))
+
+    if name == "horizontal_tension":
+        return value, span(value)
+    if name == "top_tension":
+        def f(H):
+            return span(H) * math.sin(th) + H * math.cos(th) + problem._hydrostatic_top - value
+    else:
+        def f(H):
+            return H * math.asinh(span(H) / H) - value
+    hi = 1.0
+    while f(hi) < 0:
+        hi *= 4.0
+    H = brentq(f, 1e-300, hi, xtol=1e-300, rtol=1e-15)
+    return H, span(H)
 
 
 @dataclass(frozen=True)
@@ -191,20 +214,22 @@ class TouchdownAsymptotics:
 
 
 def touchdown_asymptotics(problem: TouchdownProblem) -> TouchdownAsymptotics:
-    """The two-term asymptotic solution of a planar touchdown problem (module docstring)."""
+    """The two-term asymptotic solution of a planar touchdown problem (module docstring).
+
+    The O(eps) matching equations are solved by Newton from the leading order (the bending-free
+    catenary); if they have no root nearby (eps far from small), the leading order is returned with a
+    :class:`~heavyrod.errors.ValidityWarning`."""
     if not isinstance(problem, TouchdownProblem):
         raise InputError("problem", problem, "a heavyrod.touchdown.TouchdownProblem")
     if not problem.planar:
         raise InputError("lateral_offset, psi1", (problem.lateral_offset, problem.psi1),
                          "0 and 0: the asymptotic touchdown solution is planar (use the numerical one)")
-    z = None
-    cat = problem.reference_catenary
-    start = np.array([cat.horizontal_tension, cat.span_length])
-    for eps in (0.0, problem.epsilon):
-        out = root(_equations(problem, eps), start if z is None else z, method="hybr", options={"xtol": 1e-13})
-        if not out.success or not np.all(out.x > 0):
-            raise InputError(problem.vessel_input[0], problem.vessel_input[1],
-                             "a vessel input for which a catenary reaches the clamp (no root of the "
-                             f"touchdown matching equations at eps = {eps:g})")
-        z = out.x
-    return TouchdownAsymptotics(problem=problem, H=float(z[0]), u=float(z[1]))
+    H0, u0 = _leading_order(problem)
+    out = root(_equations(problem, problem.epsilon), np.log([H0, u0]), method="hybr", options={"xtol": 1e-13})
+    if not (out.success and np.all(np.isfinite(out.x))):
+        warnings.warn(f"touchdown asymptotics: no root of the O(eps) matching equations at eps = "
+                      f"{problem.epsilon:g}; the leading order (the catenary) is used", ValidityWarning,
+                      stacklevel=2)
+        return TouchdownAsymptotics(problem=problem, H=H0, u=u0)
+    H, u = np.exp(out.x)
+    return TouchdownAsymptotics(problem=problem, H=float(H), u=float(u))
