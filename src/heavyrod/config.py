@@ -56,6 +56,7 @@ PROBLEM_KEYS = ("epsilon", "end", "theta1_deg", "psi1_deg", "end_tangent", "kapp
 SOLVER_KEYS = ("method", "points", "tol", "max_nodes")
 _TOP_KEYS = ("description", "problem", "solver")
 _TWIST_KEYS = ("phi1_deg", "total_twist", "twisting_moment")
+_DEFAULT_KAPPA = RodProblem.__dataclass_fields__["kappa"].default  # the paper's 0.75
 
 
 def load_toml(path: str | os.PathLike) -> dict:
@@ -147,11 +148,11 @@ def _end_tangent_kwargs(p: dict) -> dict:
 def _kappa(p: dict) -> float:
     key = _exclusive(p, "problem", ("kappa", "poisson_ratio"))
     if key == "poisson_ratio":
-        nu = _real("problem.poisson_ratio", p["poisson_ratio"])
-        if not -1.0 < nu <= 0.5:
-            raise InputError("problem.poisson_ratio", p["poisson_ratio"], "a number in (-1, 0.5]")
-        return kappa_from_poisson(nu)
-    return _real("problem.kappa", p.get("kappa", 0.75))
+        try:
+            return kappa_from_poisson(_real("problem.poisson_ratio", p["poisson_ratio"]))
+        except InputError as exc:
+            raise InputError("problem.poisson_ratio", p["poisson_ratio"], exc.expected) from None
+    return _real("problem.kappa", p.get("kappa", _DEFAULT_KAPPA))
 
 
 def _twist(p: dict, epsilon: float, kappa: float) -> TwistCondition:
@@ -234,11 +235,11 @@ def _solver_table(s: Any) -> dict:
             raise InputError("solver.tol", s["tol"], "a number in (0, 1)")
         options["solver"]["tol"] = tol
     if "max_nodes" in s:
-        options["solver"]["max_nodes"] = _integer("solver.max_nodes", s["max_nodes"], 2)
-    if method != "numeric":
-        for key in options["solver"]:
-            raise InputError(f"solver.{key}", s[key], "no value: it is an option of the numerical solver "
-                             f"only (solver.method = {method!r})")
+        options["solver"]["max_nodes"] = _integer("solver.max_nodes", s["max_nodes"], 3)
+    numeric_only = next(iter(options["solver"]), None)
+    if method != "numeric" and numeric_only is not None:
+        raise InputError(f"solver.{numeric_only}", s[numeric_only], "no value: it is an option of the "
+                         f"numerical solver only (solver.method = {method!r})")
     return options
 
 
