@@ -51,6 +51,8 @@ _J = np.array([0.0, 1.0, 0.0])
 _CHECK_TOL = 1e-5       # a-posteriori checks (force / length units) above this flag CHECK_FAILED
 _EPS_START = 0.05       # continuation start when the direct solve fails
 _EPS_LATERAL = 1e-3     # out-of-plane continuation at epsilon >= this, then continuation in epsilon
+_CONTINUATION_NODES = 5_000   # node budget and tolerance of an intermediate continuation step: a
+_CONTINUATION_TOL = 1e-6      # failing step fails fast; only the last step is solved to ``tol``
 
 
 def _cross(a, b):
@@ -383,13 +385,17 @@ def _finish(sol: TouchdownSolution, t_start: float, notes: list[str], iterations
 
 def _continue(start: TouchdownSolution, path, tol, max_nodes, notes):
     """Walk ``path`` (lambda in [0, 1] -> problem, path(1) the target) from ``start`` (solving path(0));
-    the step doubles on success and halves on failure, down to 1/64.  Returns (solution, Newton
-    iterations, reached the target)."""
+    the step doubles on success and halves on failure, down to 1/64.  Intermediate steps are solved
+    to a looser tolerance on a smaller node budget.  Returns (solution, Newton iterations, reached the
+    target)."""
     current, iterations = start, 0
     lam, step = 0.0, 0.5
     while lam < 1.0:
         trial_lam = min(1.0, lam + step)
-        trial = _attempt(path(trial_lam), _solution_guess(current, path(trial_lam)), tol, max_nodes)
+        final = trial_lam >= 1.0
+        trial = _attempt(path(trial_lam), _solution_guess(current, path(trial_lam)),
+                         tol if final else max(tol, _CONTINUATION_TOL),
+                         max_nodes if final else min(max_nodes, _CONTINUATION_NODES))
         iterations += trial.result.iterations
         if trial.result.success:
             current, lam, step = trial, trial_lam, min(1.0, 2.0 * step)
