@@ -59,14 +59,20 @@ def test_ranges_lists_cases_and_list_indices_make_the_grid():
 
 def test_units_on_axes_become_coordinates_with_units():
     base = {"pipe": {"outer_diameter": "323.9 mm"}}
-    mapping = {"sweep": {"kind": "lay", "invalid_points": "record"}, "base": base,
+    mapping = {"sweep": {"kind": "lay"}, "base": base,
                "axes": {"vessel.stern_angle": {"start": "70 deg", "stop": "80 deg", "num": 3},
                         "environment.water_depth": ["1 km", "1500 m"]}}
-    spec = spec_from_mapping(mapping)       # "record": the incomplete base case is not an error here
-    angle, depth = (d.axes[0] for d in spec.dimensions)
+    mapping["axes"]["pipe.wall_thickness"] = {"start": "15 mm", "stop": "2.5 cm", "step": "5 mm"}
+    spec = spec_from_mapping(mapping)
+    angle, depth, wall = (d.axes[0] for d in spec.dimensions)
     assert angle.unit == "deg" and angle.values == ("70.0 deg", "75.0 deg", "80.0 deg")
     assert depth.unit == "km"
     assert_allclose(depth.coords, [1.0, 1.5])
+    assert wall.values == ("15.0 mm", "20.0 mm", "25.0 mm") and wall.unit == "mm"
+    from heavyrod.lay import LayCase
+    cases = [spec.cases[p.key] for p in spec.points()]
+    assert len(cases) == 18 and all(isinstance(c, LayCase) for c in cases)
+    assert cases[-1].section.wall_thickness == pytest.approx(0.025) and cases[-1].environment.water_depth == 1500.0
 
 
 @pytest.mark.parametrize("axes, parameter", [
@@ -203,8 +209,11 @@ def test_envelope_and_line_plots(tmp_path):
     ys = [ln.get_ydata() for ln in line.axes[0].get_lines()]
     ds = xr.load_dataset(tmp_path / "r.nc")
     assert_allclose(ys[0], ds["C_x"].isel({"problem.epsilon": 0}).max("problem.kappa").values)
+    for bad in [{"var": "nonsense"}, {"var": "status"}, {"var": "C_x", "y": "x"}]:
+        with pytest.raises(InputError):
+            envelope_figure(ds, **bad)
     for args, code in [(["--var", "clamp_moment_end"], 0), (["--var", "C_x", "--x", "problem.kappa"], 0),
-                       (["--var", "nonsense"], 2), (["--var", "status"], 2), (["--var", "C_x", "--y", "x"], 2)]:
+                       (["--var", "nonsense"], 2)]:
         png = tmp_path / f"f{len(args)}{code}.png"
         result = CliRunner().invoke(app, ["sweep-plot", str(tmp_path / "r.nc"), "--out", str(png), *args])
         assert result.exit_code == code, result.output

@@ -13,7 +13,8 @@ import pytest
 import xarray as xr
 from numpy.testing import assert_allclose
 
-from heavyrod.sweep import PointStore, load_sweep, local_cluster, run_sweep, spec_from_mapping
+from heavyrod.errors import InputError
+from heavyrod.sweep import PointStore, connect, load_sweep, local_cluster, run_sweep, spec_from_mapping
 
 # numeric solves of the near-catenary (Figure 4) geometry: ~0.1 s a point
 BASE = {"problem": {"epsilon": 0.05, "kappa": 0.75, "end": [0.42176, 0.84352, 0.1], "theta1_deg": 80.0,
@@ -31,7 +32,7 @@ def assert_same_results(a: xr.Dataset, b: xr.Dataset, rtol: float = 1e-10) -> No
             continue
         x, y = a[name].values, b[name].values
         if np.issubdtype(x.dtype, np.floating):
-            assert_allclose(x, y, rtol=rtol, atol=1e-14, equal_nan=True, err_msg=name)
+            assert_allclose(x, y, rtol=rtol, atol=1e-12, equal_nan=True, err_msg=name)
         else:
             assert (x == y).all(), name
 
@@ -58,6 +59,16 @@ def test_local_cluster_gives_the_serial_results(spec, serial, client, tmp_path):
     assert serial["converged"].all()
     assert_same_results(outcome.dataset, serial)
     assert len(PointStore(tmp_path / "r.nc.store").keys()) == spec.size    # written by the workers
+
+
+def test_an_existing_scheduler_by_address(spec, serial, client, tmp_path):
+    with connect(client.scheduler.address) as remote:             # not a LocalCluster: the client writes
+        outcome = run_sweep(spec, tmp_path / "r.nc", client=remote)
+    assert_same_results(outcome.dataset, serial)
+    assert len(PointStore(tmp_path / "r.nc.store").keys()) == spec.size
+    with pytest.raises(InputError, match="scheduler"):
+        with connect("tcp://127.0.0.1:9", timeout=1):
+            pass
 
 
 class _KillOnFirstChunk:

@@ -238,6 +238,22 @@ def _coords(key: str, values: list) -> tuple[np.ndarray, str | None]:
     return np.array([json.dumps(v) if not isinstance(v, str) else v for v in values], dtype=object), None
 
 
+def _range_number(name: str, value: Any, unit: str | None) -> float:
+    """A range entry as a magnitude in ``unit``: a plain number (taken in ``unit``) or a string with
+    units convertible to it."""
+    if _is_number(value) and math.isfinite(value):
+        return float(value)
+    q = _parse_quantity(value) if isinstance(value, str) else None
+    if q is None:
+        raise InputError(name, value, "a finite number, or a string with units such as '70 deg'")
+    if unit is None:
+        return float(q.magnitude)
+    try:
+        return float(q.to(unit).magnitude)
+    except Exception:  # pint's DimensionalityError
+        raise InputError(name, value, f"a value in units compatible with {unit!r}") from None
+
+
 def _range_values(key: str, spec: dict) -> list:
     """The values of a range table {start, stop, num | step, unit, spacing}."""
     name = f"axes.{key}"
@@ -248,25 +264,13 @@ def _range_values(key: str, spec: dict) -> list:
     if unit is not None:
         if not isinstance(unit, str) or _parse_quantity(f"1 {unit}") is None:
             raise InputError(f"{name}.unit", unit, "a unit known to pint, e.g. 'deg', 'm', 'mm', 'kN'")
-    ends = []
     for k in ("start", "stop"):
         if k not in spec:
             raise InputError(f"{name}.{k}", None, "a value (a range needs start and stop)")
-        v = spec[k]
-        if _is_number(v) and math.isfinite(v):
-            ends.append(float(v))
-        elif isinstance(v, str) and (q := _parse_quantity(v)) is not None:
-            if unit is None:
-                unit = None if q.unitless else f"{q.units:~}"
-                if unit is None:
-                    ends.append(float(q.magnitude))
-                    continue
-            try:
-                ends.append(float(q.to(unit).magnitude))
-            except Exception:  # pint's DimensionalityError
-                raise InputError(f"{name}.{k}", v, f"a value in units compatible with {unit!r}") from None
-        else:
-            raise InputError(f"{name}.{k}", v, "a finite number, or a string with units such as '70 deg'")
+    if unit is None:  # the unit of the first string with units among start, stop, step
+        quantities = [_parse_quantity(spec[k]) for k in ("start", "stop", "step") if isinstance(spec.get(k), str)]
+        unit = next((f"{q.units:~}" for q in quantities if q is not None and not q.unitless), None)
+    ends = [_range_number(f"{name}.{k}", spec[k], unit) for k in ("start", "stop")]
     start, stop = ends
     spacing = spec.get("spacing", "linear")
     if spacing not in ("linear", "log"):
@@ -280,9 +284,9 @@ def _range_values(key: str, spec: dict) -> list:
         if num > 1 and start == stop:
             raise InputError(name, spec, "start != stop when num > 1")
     else:
-        step = spec["step"]
-        if not _is_number(step) or not math.isfinite(step) or step == 0 or spacing == "log":
-            raise InputError(f"{name}.step", step, "a finite non-zero number (linear spacing only)")
+        step = _range_number(f"{name}.step", spec["step"], unit)
+        if step == 0 or spacing == "log":
+            raise InputError(f"{name}.step", spec["step"], "a non-zero step (linear spacing only)")
         n_float = (stop - start) / step
         if n_float < -1e-9:
             raise InputError(name, spec, "a non-empty range: step must go from start towards stop")
