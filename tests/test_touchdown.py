@@ -27,7 +27,8 @@ def problem(eps=0.005, **kw) -> TouchdownProblem:
     (dict(theta1=0.0), "theta1"), (dict(theta1=math.pi / 2), "theta1"), (dict(psi1=2.0), "psi1"),
     (dict(sigma=1.0), "sigma"), (dict(kappa=0.0), "kappa"), (dict(top_tension=1.2, layback=0.5), "layback"),
     (dict(top_tension=0.1), "top_tension"), (dict(horizontal_tension=-1.0), "horizontal_tension"),
-    (dict(layback=0.0), "layback"), (dict(twist="free"), "twist"), (dict(lateral_offset=float("inf")), "lateral_offset"),
+    (dict(layback=0.0), "layback"), (dict(twist="free"), "twist"),
+    (dict(lateral_offset=float("inf")), "lateral_offset"),
 ])
 def test_bad_input_names_the_parameter(kw, name):
     args = dict(epsilon=0.01, clamp_height=A2, theta1=THETA1) | kw
@@ -182,3 +183,27 @@ def test_problem_is_frozen_and_replaceable():
     with pytest.raises(dataclasses.FrozenInstanceError):
         p.epsilon = 1.0
     assert dataclasses.replace(p, layback=0.5).vessel_input == ("layback", 0.5)
+
+
+def test_facade_dispatches_and_validates():
+    from heavyrod import solve_touchdown as solve
+
+    p = problem(0.002)
+    numeric, asymptotic = solve(p), solve(p, method="asymptotic")
+    assert numeric.converged
+    assert_allclose(asymptotic.suspended_length, numeric.suspended_length, atol=1e-5)
+    with pytest.raises(InputError, match="method"):
+        solve(p, method="shooting")
+    with pytest.raises(InputError, match="problem"):
+        solve("not a problem")
+
+
+def test_asymptotics_warn_where_the_matching_equations_fail():
+    """eps far from small with a large clamp turn: the O(eps) equations have no root; leading order + warning."""
+    from heavyrod import ValidityWarning
+    from heavyrod.asymptotic.touchdown import touchdown_asymptotics
+
+    p = TouchdownProblem(epsilon=2.0, clamp_height=A2, theta1=THETA1, top_tension=1.2)
+    with pytest.warns(ValidityWarning):
+        a = touchdown_asymptotics(p)
+    assert_allclose(a.u * math.sin(THETA1) + a.H * math.cos(THETA1), 1.2, rtol=1e-12)

@@ -45,7 +45,8 @@ def _vessel_layer_shift(eps: float, H: float, u: float, theta1: float) -> tuple[
     half = 0.5 * (theta1 - theta_o)
     a, b = -2.0 * (1.0 - math.cos(half)), 2.0 * math.sin(half)
     scale = eps / math.sqrt(T_o)
-    return scale * (a * math.cos(theta_o) - b * math.sin(theta_o)), scale * (a * math.sin(theta_o) + b * math.cos(theta_o))
+    c, s = math.cos(theta_o), math.sin(theta_o)
+    return scale * (a * c - b * s), scale * (a * s + b * c)
 
 
 def _span(eps: float, H: float, u: float, theta1: float) -> float:

@@ -38,7 +38,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ConvergenceError, InputError, ValidityWarning
-from ..problem import RodProblem, SpecifiedTorque
 from ..solution import Checks, Diagnostics, RodSolution, Status, check_solution
 from ..touchdown import TouchdownProblem
 from .collocation import CollocationResult, solve_collocation
@@ -410,7 +409,10 @@ def _continue(start: TouchdownSolution, path, tol, max_nodes, notes):
 def _epsilon_path(problem: TouchdownProblem, eps_from: float):
     """lambda -> the problem at epsilon = eps_from^(1 - lambda) eps^lambda (geometric continuation)."""
     log0, log1 = math.log(eps_from), math.log(problem.epsilon)
-    return lambda lam: problem if lam >= 1.0 else dataclasses.replace(problem, epsilon=math.exp(log0 + lam * (log1 - log0)))
+    def at(lam: float) -> TouchdownProblem:
+        return problem if lam >= 1.0 else dataclasses.replace(problem, epsilon=math.exp(log0 + lam * (log1 - log0)))
+
+    return at
 
 
 def solve_touchdown(problem: TouchdownProblem, *, tol: float = 1e-8, max_nodes: int = 100_000,
