@@ -3,6 +3,7 @@ vessel inputs in SI, the catenary limit, mirror symmetry and bad input (issue 8)
 from __future__ import annotations
 
 import copy
+import json
 import math
 import tomllib
 from pathlib import Path
@@ -152,3 +153,11 @@ def test_touchdown_is_the_default_model():
     del mapping["seabed"]
     assert DEFAULT_SEABED_MODEL == "touchdown"
     assert analyse(LayCase.from_mapping(mapping)).model == "touchdown"
+
+
+def test_forced_failure_is_reported_not_raised():
+    result = analyse(LayCase.from_mapping(touchdown_mapping()), max_nodes=10)
+    summary = result.summary()
+    assert not result.converged and summary["converged"] is False and summary["message"]
+    assert summary["max_bending_moment"] is None and "tdp_position" not in summary
+    json.dumps(summary)
