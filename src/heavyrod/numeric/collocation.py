@@ -43,6 +43,7 @@ import scipy.sparse.linalg as spla
 from scipy.linalg import solve_banded
 
 from ..solution import Status
+from ._kernels import condense, recover
 
 __all__ = ["GaussLegendre", "CollocationResult", "CollocationPolynomial", "solve_collocation",
            "refine_mesh"]
@@ -86,24 +87,6 @@ class GaussLegendre:
     def P(self) -> np.ndarray:
         return _tableau(self.stages)[3]
 
-    def basis(self, theta: np.ndarray, nu: int) -> np.ndarray:
-        """Weights ``W`` (shape (m, s)) such that ``u^(nu)(x_i + theta h) = [y_i] + h^(1-nu) W @ F_i``.
-
-        nu = 0: integrated Lagrange basis ``int_0^theta L_l`` (add ``y_i``); nu = 1: ``L_l(theta)``;
-        nu = 2: ``L_l'(theta)``.
-        """
-        s = self.stages
-        P = self.P
-        m = np.arange(s)
-        theta = np.asarray(theta, float)[:, None]
-        if nu == 0:
-            return (theta ** (m + 1) / (m + 1)) @ P
-        if nu == 1:
-            return (theta ** m) @ P
-        if nu == 2:
-            return (m[1:] * theta ** (m[1:] - 1)) @ P[1:]
-        raise ValueError(f"nu must be 0, 1 or 2, got {nu}")
-
 
 @lru_cache(maxsize=None)
 def _tableau(s: int):
@@ -125,7 +108,9 @@ class CollocationPolynomial:
     """The piecewise collocation polynomial: ``sol(x, nu)`` -> d^nu y/dx^nu, shape (n, m) (nu = 0, 1, 2).
 
     Attributes: ``x`` mesh, shape (N+1,); ``y`` mesh values, shape (n, N+1); ``F`` the derivatives at
-    the Gauss points, shape (N, s, n); ``tableau``.
+    the Gauss points, shape (N, s, n); ``tableau``.  On interval i, with theta = (x - x_i)/h_i,
+    ``u = y_i + h_i sum_l (int_0^theta L_l) F_il``, stored as monomial coefficients in theta
+    (shape (N, s+1, n)) and evaluated by Horner's rule.
     """
 
     x: np.ndarray
@@ -133,16 +118,31 @@ class CollocationPolynomial:
     F: np.ndarray
     tableau: GaussLegendre
 
-    def __call__(self, x, nu: int = 0) -> np.ndarray:
+    def __post_init__(self):
+        h = np.diff(self.x)
+        s = self.tableau.stages
+        PF = np.einsum("ml,iln->nim", self.tableau.P, self.F)                   # (n, N, s)
+        coef = np.empty((self.y.shape[0], h.size, s + 1))                        # (n, N, s+1)
+        coef[:, :, 0] = self.y[:, :-1]
+        coef[:, :, 1:] = h[None, :, None] * PF / np.arange(1, s + 1)
+        object.__setattr__(self, "_coef", coef)
+
+    def __call__(self, x, nu: int = 0, components=slice(None)) -> np.ndarray:
+        """d^nu y/dx^nu at ``x`` (shape (m,)) -> shape (n, m); ``components`` selects rows of y."""
+        if nu not in (0, 1, 2):
+            raise ValueError(f"nu must be 0, 1 or 2, got {nu}")
         x = np.atleast_1d(np.asarray(x, float))
         i = np.clip(np.searchsorted(self.x, x, side="right") - 1, 0, self.x.size - 2)
         h = self.x[i + 1] - self.x[i]
         theta = (x - self.x[i]) / h
-        W = self.tableau.basis(theta, nu)                            # (m, s)
-        val = np.einsum("ms,msn->nm", W, self.F[i])
-        if nu == 0:
-            return self.y[:, i] + h * val
-        return val / h ** (nu - 1)
+        coef = np.take(self._coef[components], i, axis=1)                        # (n, m, s+1)
+        degree = coef.shape[2] - 1
+        # d^nu/dtheta^nu of sum_k c_k theta^k = sum_k c_k k!/(k-nu)! theta^(k-nu), by Horner
+        factor = [float(np.prod(np.arange(k - nu + 1, k + 1))) for k in range(degree + 1)]
+        val = factor[degree] * coef[:, :, degree]
+        for k in range(degree - 1, nu - 1, -1):
+            val = val * theta + factor[k] * coef[:, :, k]
+        return val / h**nu if nu else val
 
 
 # -- the result ----------------------------------------------------------------------------------------
@@ -407,33 +407,13 @@ def _newton_correction(prob, x, z: _State, tab, G, H, B, F) -> _State:
     Jp = Jp.reshape(N, s, n, k)
     D = np.flatnonzero(np.any(Jy != 0.0, axis=(0, 1, 2)))              # dynamic states
     Q = np.setdiff1d(np.arange(n), D)                                    # quadrature states
-    nD = D.size
-    JD = Jy[:, :, :, D]                                                  # (N, s, n, nD)
-    hA = h[:, None, None] * tab.A[None]                                  # (N, s, s)
-    # M_DD = I - h (A kron I) blockdiag(J_il[D, D]), shape (N, s nD, s nD)
-    M = -(hA[:, :, None, :, None] * JD[:, None, :, D, :].transpose(0, 1, 3, 2, 4)).reshape(N, s * nD, s * nD)
-    M[:, np.arange(s * nD), np.arange(s * nD)] += 1.0
-    hAP = np.einsum("ijl,ilnq->ijnq", hA, Jp)                           # (N, s, n, k)
-    E = np.zeros((s, nD, n))
-    E[:, np.arange(nD), D] = 1.0
-    rhs = np.concatenate([np.broadcast_to(E.reshape(1, s * nD, n), (N, s * nD, n)),
-                          hAP[:, :, D, :].reshape(N, s * nD, k), G[:, :, D].reshape(N, s * nD, 1)], axis=2)
-    X = np.linalg.solve(M, rhs)                                          # (N, s nD, n + k + 1)
-    Wy, Wp, g = X[:, :, :n], X[:, :, n:n + k], X[:, :, n + k]
-    # continuity: dy_(i+1) - Gamma_i dy_i - Phi_i dp = -H_i - K_i g_i, K = h [b_j J_ij[:, D]]
-    K = (h[:, None, None, None] * tab.b[None, :, None, None] * JD).transpose(0, 2, 1, 3).reshape(N, n, s * nD)
-    Gamma = np.eye(n)[None] + K @ Wy
-    Phi = K @ Wp + h[:, None, None] * np.einsum("j,ijnq->inq", tab.b, Jp)
+    # one compiled signature: C-contiguous, writable float64 arrays and int64 index arrays
+    Jy, Jp, G, h, A, b = (np.array(a, dtype=np.float64, order="C") for a in (Jy, Jp, G, h, tab.A, tab.b))
+    Gamma, Phi, Kg, W = condense(Jy, Jp, G, h, A, b, D.astype(np.int64))
     Ba, Bb, Bp = prob.bcj(z.y[0], z.y[-1], z.p, B)
-    r = -H - np.einsum("iab,ib->ia", K, g)
-    dy, dp = _solve_condensed(Ba, Bb, Bp, Gamma, Phi, -B, r)
-    dYD = (np.einsum("iab,ib->ia", Wy, dy[:-1]) + Wp @ dp - g).reshape(N, s, nD)
-    dY = np.empty((N, s, n))
-    dY[:, :, D] = dYD
-    if Q.size:
-        # Q rows of the stage equations: dY_j[Q] = dy[Q] + h sum_l A_jl (J_l[Q, D] dY_l[D] + P_l[Q] dp) - G_j[Q]
-        JdY = np.einsum("ilqd,ild->ilq", JD[:, :, Q, :], dYD) + Jp[:, :, Q, :] @ dp
-        dY[:, :, Q] = dy[:-1, None, Q] + np.einsum("ijl,ilq->ijq", hA, JdY) - G[:, :, Q]
+    dy, dp = _solve_condensed(Ba, Bb, Bp, Gamma, Phi, -B, -H - Kg)
+    dy, dp = np.ascontiguousarray(dy), np.ascontiguousarray(dp)
+    dY = recover(W, Jy, Jp, G, h, A, D.astype(np.int64), Q.astype(np.int64), dy, dp)
     return _State(dy, dY, dp)
 
 

@@ -186,18 +186,16 @@ class RodSystem:
         return Ja, Jb, np.zeros((n + k, k))
 
     # -- from the state to the derivatives of R -----------------------------------------------------
-    def derivatives(self, y, dy, nu: int) -> np.ndarray:
-        """R^(nu) from the collocation polynomial: nu = 0 -> R, 1 -> t, 2 -> w/eps, 3 -> w'/eps.
-
-        ``y``, ``dy`` are the polynomial and its derivative, shape (n, m).
-        """
+    def derivative(self, sol, s, nu: int) -> np.ndarray:
+        """R^(nu)(s) from the collocation polynomial ``sol(s, nu, components)``: nu = 0 -> R,
+        1 -> t, 2 -> w/eps, 3 -> w'/eps.  Shape (3, m)."""
         eps = self.problem.epsilon
         if nu == 0:
-            return y[_R]
+            return sol(s, 0, _R)
         if nu == 1:
-            return y[_T]
+            return sol(s, 0, _T)
         if nu == 2:
-            return y[_W] / eps
+            return sol(s, 0, _W) / eps
         if nu == 3:
-            return dy[_W] / eps
+            return sol(s, 1, _W) / eps
         raise ValueError(f"nu must be 0, 1, 2 or 3, got {nu}")

@@ -45,10 +45,9 @@ class NumericSolution(RodSolution):
 
     def derivative(self, s, nu: int = 0) -> np.ndarray:
         scalar = np.ndim(s) == 0
-        s = np.atleast_1d(np.asarray(s, float))
-        y = self.state(s, 0)
-        dy = self.state(s, 1) if nu == 3 else None
-        out = self.system.derivatives(y, dy, nu)
+        if self.result.sol is None:
+            raise ValueError("this failed solve produced no solution to evaluate; see status")
+        out = self.system.derivative(self.result.sol, np.atleast_1d(np.asarray(s, float)), nu)
         return out[:, 0] if scalar else out
 
     def phi(self, s) -> np.ndarray:

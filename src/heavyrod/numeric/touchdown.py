@@ -39,7 +39,7 @@ import numpy as np
 
 from ..errors import ConvergenceError, InputError, ValidityWarning
 from ..solution import Checks, Diagnostics, RodSolution, Status, check_solution
-from ..touchdown import TouchdownProblem
+from ..touchdown import TouchdownProblem, TouchdownQuantities
 from .collocation import CollocationResult, solve_collocation
 from .mesh import graded_mesh
 
@@ -224,16 +224,16 @@ class TouchdownChecks:
         return max(self.tdp_curvature, self.vessel_input_residual)
 
 
-class TouchdownSolution(RodSolution):
+class TouchdownSolution(TouchdownQuantities, RodSolution):
     """Numerical solution of a :class:`~heavyrod.touchdown.TouchdownProblem`.
 
     Through the shared :class:`~heavyrod.solution.RodSolution` interface it is the clamped rod of its own
     suspended length: ``problem`` is :meth:`TouchdownProblem.equivalent_problem`, s in [0, 1] runs from
     the TDP (s = 0, the origin) to the clamp, ``C`` and forces in units of w L with L the suspended
-    length.  Touchdown quantities in reference units: ``touchdown_problem``, ``suspended_length`` (ell),
-    ``tdp_position`` (X_T), ``layback``, ``horizontal_tension`` (-c_x), ``tdp_reaction`` (the point force
-    of the sea floor on the line at the TDP, c_y j + c_z k), ``touchdown_checks``; ``C_reference`` (C in
-    w Lref).
+    length.  Touchdown quantities in reference units (:class:`~heavyrod.touchdown.TouchdownQuantities`):
+    ``touchdown_problem``, ``suspended_length`` (ell), ``tdp_position`` (X_T), ``layback``,
+    ``horizontal_tension`` (-c_x), ``tdp_reaction``, ``C_reference`` (C in w Lref); and
+    ``touchdown_checks``.
     """
 
     method = "numeric"
@@ -258,22 +258,6 @@ class TouchdownSolution(RodSolution):
         self.status = status
         self.diagnostics = diagnostics
         self.touchdown_checks = touchdown_checks
-
-    # -- touchdown quantities (reference units) --------------------------------------------------------
-    @property
-    def layback(self) -> float:
-        return float(self.touchdown_problem.A1[0]) - self.tdp_position
-
-    @property
-    def horizontal_tension(self) -> float:
-        return float(-self.C_reference[0])
-
-    @property
-    def tdp_reaction(self) -> np.ndarray:
-        """Point force of the sea floor on the line at the TDP: the jump of the internal force, whose shear
-        is V(0+) = -c_y j - c_z k by Eq. (10) at s = 0 and zero on the straight laid line; so c_y j + c_z k
-        (c_y > 0: the floor pushes up, as a rigid floor must)."""
-        return np.array([0.0, self.C_reference[1], self.C_reference[2]])
 
     def state(self, x, nu: int = 0) -> np.ndarray:
         """The raw state (R, t, w[, phi]) at x in [0, 1] (reference units), shape (n, m)."""
