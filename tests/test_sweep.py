@@ -202,12 +202,11 @@ def test_envelope_and_line_plots(tmp_path):
     spec = spec_from_mapping(sweep({"problem.epsilon": [0.02, 0.05], "problem.kappa": [0.7, 0.8],
                                     "problem.theta1_deg": [70.0, 80.0, 85.0]}))
     run_sweep(spec, tmp_path / "r.nc")
-    fig = envelope_figure(xr.load_dataset(tmp_path / "r.nc"), "clamp_moment_end",
-                          x="problem.theta1_deg", y="problem.epsilon")
-    assert "max of clamp_moment_end over problem.kappa" in fig.axes[0].get_title()
-    line = line_figure(xr.load_dataset(tmp_path / "r.nc"), "C_x", hue="problem.epsilon")
-    ys = [ln.get_ydata() for ln in line.axes[0].get_lines()]
     ds = xr.load_dataset(tmp_path / "r.nc")
+    fig = envelope_figure(ds, "clamp_moment_end", x="problem.theta1_deg", y="problem.epsilon")
+    assert "max of clamp_moment_end over problem.kappa" in fig.axes[0].get_title()
+    line = line_figure(ds, "C_x", hue="problem.epsilon")
+    ys = [ln.get_ydata() for ln in line.axes[0].get_lines()]
     assert_allclose(ys[0], ds["C_x"].isel({"problem.epsilon": 0}).max("problem.kappa").values)
     for bad in [{"var": "nonsense"}, {"var": "status"}, {"var": "C_x", "y": "x"}]:
         with pytest.raises(InputError):

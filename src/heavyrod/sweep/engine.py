@@ -152,8 +152,7 @@ def compute(spec: SweepSpec, store: PointStore, *, client=None, worker_writes: b
             worker_writes = _is_local(client)
         store_dir = str(store.directory) if worker_writes else None
         futures = {client.submit(solve_chunk, spec.kind, _items(spec, chunk), spec.warm_start,
-                                 store_dir, key=f"heavyrod-sweep-{chunk[0].key}", retries=retries,
-                                 pure=False): chunk for chunk in chunks}
+                                 store_dir, retries=retries, pure=False): chunk for chunk in chunks}
         for future in as_completed(futures):
             try:
                 done = future.result()
