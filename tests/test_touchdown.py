@@ -190,8 +190,15 @@ def test_facade_dispatches_and_validates():
 
     p = problem(0.002)
     numeric, asymptotic = solve(p), solve(p, method="asymptotic")
-    assert numeric.converged
+    assert numeric.converged and asymptotic.status is Status.ASYMPTOTIC and asymptotic.success
     assert_allclose(asymptotic.suspended_length, numeric.suspended_length, atol=1e-5)
+    s = np.linspace(0, 1, 501)
+    assert np.max(np.abs(asymptotic.position(s) - numeric.position(s))) < 30 * p.epsilon**2
+    # the composite meets the TDP conditions to the order of the expansion: theta(0) = O(eps^3),
+    # R''(0) = O(eps^2) (docs/touchdown.md)
+    assert_allclose(asymptotic.derivative(0.0, 1), [1, 0, 0], atol=p.epsilon**2)
+    M = np.linalg.norm(asymptotic.bending_moment(s), axis=0)
+    assert M[0] < 1e-3 * M.max()
     with pytest.raises(InputError, match="method"):
         solve(p, method="shooting")
     with pytest.raises(InputError, match="problem"):

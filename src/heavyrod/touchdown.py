@@ -32,7 +32,7 @@ from .errors import InputError
 from .geometry import tangent_from_angles
 from .problem import RodProblem, SpecifiedRotation, SpecifiedTorque, TwistCondition, _finite
 
-__all__ = ["TouchdownProblem", "ReferenceCatenary", "VESSEL_INPUTS", "solve_touchdown"]
+__all__ = ["TouchdownProblem", "ReferenceCatenary", "TouchdownQuantities", "VESSEL_INPUTS", "solve_touchdown"]
 
 VESSEL_INPUTS = ("top_tension", "horizontal_tension", "layback")
 
@@ -225,15 +225,45 @@ class TouchdownProblem:
                           twist=twist, kappa=self.kappa, sigma=self.sigma, depth=self.depth / ell)
 
 
+class TouchdownQuantities:
+    """The touchdown outputs shared by the numerical and the asymptotic solution (reference units).
+
+    A solution sets ``touchdown_problem``, ``suspended_length`` (ell), ``tdp_position`` (X_T) and
+    ``C_reference`` (C of Eq. 10 with s from the TDP, in w Lref)."""
+
+    touchdown_problem: TouchdownProblem
+    suspended_length: float
+    tdp_position: float
+    C_reference: np.ndarray
+
+    @property
+    def layback(self) -> float:
+        """Distance along the route from the TDP to the clamp."""
+        return float(self.touchdown_problem.A1[0]) - self.tdp_position
+
+    @property
+    def horizontal_tension(self) -> float:
+        """H = -c_x: the effective tension at the TDP, the route component of the horizontal force."""
+        return float(-self.C_reference[0])
+
+    @property
+    def tdp_reaction(self) -> np.ndarray:
+        """Point force of the sea floor on the line at the TDP: the jump of the internal force, whose shear
+        is V(0+) = -c_y j - c_z k by Eq. (10) at s = 0 and zero on the straight laid line; so c_y j + c_z k
+        (c_y > 0: the floor pushes up, as a rigid floor must)."""
+        return np.array([0.0, self.C_reference[1], self.C_reference[2]])
+
+
 def solve_touchdown(problem: TouchdownProblem, method: str = "numeric", **options):
     """Solve a :class:`TouchdownProblem`: ``"numeric"`` (:func:`heavyrod.numeric.touchdown.solve_touchdown`)
-    or ``"asymptotic"`` (:func:`heavyrod.asymptotic.touchdown.touchdown_asymptotics`, planar only)."""
+    or ``"asymptotic"`` (:func:`heavyrod.asymptotic.touchdown.solve_touchdown`, planar only); both
+    return a :class:`~heavyrod.solution.RodSolution` with the :class:`TouchdownQuantities`."""
     if not isinstance(problem, TouchdownProblem):
         raise InputError("problem", problem, "a heavyrod.touchdown.TouchdownProblem")
     if method == "numeric":
         from .numeric.touchdown import solve_touchdown as _solve
     elif method == "asymptotic":
-        from .asymptotic.touchdown import touchdown_asymptotics as _solve
+        from .asymptotic.touchdown import solve_touchdown as _solve
     else:
         raise InputError("method", method, "'numeric' or 'asymptotic'")
     return _solve(problem, **options)

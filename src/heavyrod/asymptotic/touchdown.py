@@ -30,13 +30,15 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.interpolate import CubicHermiteSpline
 from scipy.optimize import brentq, root
 from scipy.special import lambertw
 
 from ..errors import InputError, ValidityWarning
-from ..touchdown import TouchdownProblem
+from ..solution import Diagnostics, RodSolution, Status, check_solution
+from ..touchdown import TouchdownProblem, TouchdownQuantities
 
-__all__ = ["TouchdownAsymptotics", "touchdown_asymptotics"]
+__all__ = ["TouchdownAsymptotics", "TouchdownAsymptoticSolution", "touchdown_asymptotics", "solve_touchdown"]
 
 
 def _vessel_layer_shift(eps: float, H: float, u: float, theta1: float) -> tuple[float, float]:
@@ -178,11 +180,13 @@ class TouchdownAsymptotics:
 
     # -- the composite along the line (s from the TDP, reference units) -------------------------------
     def _vessel_layer(self, s):
+        """(phi, phi', phi'') of the vessel layer tan(phi/4) = tan(Delta/4) exp(-sqrt(T_o)(ell - s)/eps)."""
         T_o = self.outer_tension_top
         k = math.sqrt(T_o) / self.epsilon
         a = math.tan(0.25 * self.delta)
         e = np.exp(-k * (self.suspended_length - np.asarray(s, float)))
-        return 4.0 * np.arctan(a * e), 4.0 * a * k * e / (1.0 + (a * e) ** 2)
+        q = (a * e) ** 2
+        return 4.0 * np.arctan(a * e), 4.0 * a * k * e / (1.0 + q), 4.0 * a * k**2 * e * (1.0 - q) / (1.0 + q) ** 2
 
     def angle(self, s) -> np.ndarray:
         """Composite tangent angle: outer + TDP layer + vessel layer - common parts."""
@@ -198,13 +202,23 @@ class TouchdownAsymptotics:
         return (H / (H**2 + (s - self.c_y) ** 2) - np.exp(-math.sqrt(H) * s / eps) / H
                 + self._vessel_layer(s)[1])
 
+    def curvature_derivative(self, s) -> np.ndarray:
+        """d^2 theta/ds^2 of :meth:`angle`."""
+        s = np.asarray(s, float)
+        eps, H = self.epsilon, self.H
+        z = s - self.c_y
+        return (-2.0 * H * z / (H**2 + z**2) ** 2 + np.exp(-math.sqrt(H) * s / eps) / (eps * math.sqrt(H))
+                + self._vessel_layer(s)[2])
+
     def table(self, n: int = 4000) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(s, R, t, dt) on a grid graded into both layers: R by trapezoidal quadrature of the composite
         tangent from the TDP (X_T, 0, 0).  Shapes (m,), (3, m), (3, m), (3, m)."""
         ell, eps = self.suspended_length, self.epsilon
         x = np.linspace(0.0, 1.0, n)
         grade = np.unique(np.concatenate([x, np.geomspace(1e-4 * eps, min(40 * eps, 0.5), n // 4) / ell]))
-        s = ell * np.unique(np.concatenate([grade, 1.0 - grade]))
+        x = np.unique(np.concatenate([grade, 1.0 - grade]))
+        x = x[np.concatenate([[True], np.diff(x) > 1e-14])]
+        s = ell * x
         theta, kappa = self.angle(s), self.curvature(s)
         t = np.stack([np.cos(theta), np.sin(theta), np.zeros_like(s)])
         dt = kappa * np.stack([-np.sin(theta), np.cos(theta), np.zeros_like(s)])
@@ -234,3 +248,61 @@ def touchdown_asymptotics(problem: TouchdownProblem) -> TouchdownAsymptotics:
         return TouchdownAsymptotics(problem=problem, H=H0, u=u0)
     H, u = np.exp(out.x)
     return TouchdownAsymptotics(problem=problem, H=float(H), u=float(u))
+
+
+class TouchdownAsymptoticSolution(TouchdownQuantities, RodSolution):
+    """The composite of :class:`TouchdownAsymptotics` through the shared interface: like the numerical
+    :class:`~heavyrod.numeric.touchdown.TouchdownSolution`, the clamped rod of its own suspended length
+    (``problem`` = the equivalent clamped problem, s in [0, 1] from the TDP).  The tangent and its
+    derivatives are closed forms; the position is the composite tangent integrated on a fine grid
+    graded into both layers (cubic Hermite between the nodes).  Error O(eps^2) in position."""
+
+    method = "asymptotic"
+
+    def __init__(self, asymptotics: TouchdownAsymptotics, notes: tuple[str, ...] = ()):
+        p = asymptotics.problem
+        self.asymptotics = asymptotics
+        self.touchdown_problem = p
+        self.suspended_length = asymptotics.suspended_length
+        self.tdp_position = asymptotics.tdp_position
+        self.C_reference = asymptotics.C
+        self.C = self.C_reference / self.suspended_length
+        Tw = p.twist.phi1 / (2.0 * math.pi) if p.rotation_specified else p.twist.total_twist * self.suspended_length
+        self.total_twist = float(Tw)  # planar: Eq. (5) has no geometric part
+        self.problem = p.equivalent_problem(self.suspended_length, self.tdp_position)
+        s, R, t, _ = asymptotics.table()
+        R = R - np.array([self.tdp_position, 0.0, 0.0])[:, None]
+        self._position = CubicHermiteSpline(s / self.suspended_length, R / self.suspended_length, t, axis=1)
+        self.status = Status.ASYMPTOTIC
+        self.touchdown_checks = None
+        self.diagnostics = Diagnostics(checks=check_solution(self), error_estimate=p.epsilon**2, notes=notes)
+
+    def derivative(self, s, nu: int = 0) -> np.ndarray:
+        scalar = np.ndim(s) == 0
+        s = np.atleast_1d(np.asarray(s, float))
+        a, ell = self.asymptotics, self.suspended_length
+        S = ell * s
+        theta = a.angle(S)
+        t = np.stack([np.cos(theta), np.sin(theta), np.zeros_like(S)])
+        n = np.stack([-np.sin(theta), np.cos(theta), np.zeros_like(S)])
+        if nu == 0:
+            out = self._position(s)
+        elif nu == 1:
+            out = t
+        elif nu == 2:
+            out = ell * a.curvature(S) * n
+        elif nu == 3:
+            out = ell**2 * (a.curvature_derivative(S) * n - a.curvature(S) ** 2 * t)
+        else:
+            raise ValueError(f"nu must be 0, 1, 2 or 3, got {nu}")
+        return out[:, 0] if scalar else out
+
+
+def solve_touchdown(problem: TouchdownProblem) -> TouchdownAsymptoticSolution:
+    """The asymptotic composite of a planar touchdown problem as a solution object (``Status.ASYMPTOTIC``)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ValidityWarning)
+        asy = touchdown_asymptotics(problem)
+    for w in caught:
+        warnings.warn(w.message, w.category, stacklevel=2)
+    return TouchdownAsymptoticSolution(asy, notes=tuple(str(w.message) for w in caught))

@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from ..asymptotic.touchdown import solve_touchdown as solve_asymptotic
 from ..errors import InputError
 from ..numeric.touchdown import TouchdownSolution, solve_touchdown
 from ..problem import SpecifiedRotation, SpecifiedTorque
@@ -67,10 +68,11 @@ def touchdown_problem(case: LayCase) -> tuple[TouchdownProblem, Scales]:
     return problem, ref
 
 
-def sagbend_maximum(solution: TouchdownSolution, points: int = _SAGBEND_POINTS) -> tuple[float, float] | None:
-    """(s, |M|) of the largest interior local maximum of the bending moment (own units of the
-    equivalent rod, s from the TDP), or None when |M| has no interior maximum.  The coarse maximum
-    is refined by three passes of re-sampling its neighbouring interval."""
+def sagbend_maximum(solution, points: int = _SAGBEND_POINTS) -> tuple[float, float] | None:
+    """(s, |M|) of the largest interior local maximum of the bending moment of a touchdown solution
+    (numerical or asymptotic; own units of the equivalent rod, s from the TDP), or None when |M| has
+    no interior maximum.  The coarse maximum is refined by three passes of re-sampling its
+    neighbouring interval."""
     s = np.linspace(0.0, 1.0, points)
     M = np.linalg.norm(solution.bending_moment(s), axis=0)
     inner = np.flatnonzero((M[1:-1] >= M[:-2]) & (M[1:-1] >= M[2:])) + 1
@@ -86,8 +88,7 @@ def sagbend_maximum(solution: TouchdownSolution, points: int = _SAGBEND_POINTS) 
     return float(s[i]), float(M[i])
 
 
-def _extra(case: LayCase, problem: TouchdownProblem, ref: Scales, sol: TouchdownSolution,
-           scales: Scales) -> dict:
+def _extra(case: LayCase, problem: TouchdownProblem, ref: Scales, sol, scales: Scales) -> dict:
     name, value = problem.vessel_input
     out = {
         "reference_length": ref.length,
@@ -114,26 +115,37 @@ def _extra(case: LayCase, problem: TouchdownProblem, ref: Scales, sol: Touchdown
 def analyse_touchdown(case: LayCase, method: str | None = None, **solver_options) -> LayResult:
     """Solve a lay case with the touchdown model -> :class:`LayResult` (``model = "touchdown"``).
 
-    ``method``: "auto" or "numeric" (both: the numerical solution of
-    :func:`heavyrod.numeric.touchdown.solve_touchdown`, which starts from the planar matched asymptotic
-    composite); ``solver_options`` go to that function (``tol``, ``max_nodes``).  The summary adds the
-    TDP place along the route (``tdp_position`` [m], from the reference catenary's TDP, negative = away
-    from the vessel), the sagbend maximum (``max_sagbend_moment`` [N m], its arclength from the TDP
-    ``max_sagbend_moment_position`` [m], ``max_sagbend_strain``), the vessel clamp moment, the point
-    reaction of the sea floor at the TDP [N], the reference length and ``epsilon_reference``.
+    ``method``: "numeric" (:func:`heavyrod.numeric.touchdown.solve_touchdown`, which starts from the
+    planar matched asymptotic composite; ``solver_options`` go to it: ``tol``, ``max_nodes``,
+    ``mesh_density``), "asymptotic" (the two-term composite of :mod:`heavyrod.asymptotic.touchdown`,
+    planar lays only) or "auto" (numeric; if that fails on a planar lay, the composite, with a note).
+    The summary adds the TDP place along the route (``tdp_position`` [m], from the reference catenary's
+    TDP, negative = away from the vessel), the sagbend maximum (``max_sagbend_moment`` [N m], its
+    arclength from the TDP ``max_sagbend_moment_position`` [m], ``max_sagbend_strain``), the vessel
+    clamp moment, the point reaction of the sea floor at the TDP [N], the reference length and
+    ``epsilon_reference``.
     """
     method = case.analysis.method if method is None else method
-    if method not in ("auto", "numeric"):
-        raise InputError("analysis.method", method, "'auto' or 'numeric' with [seabed] model = 'touchdown' "
-                         "(the touchdown asymptotics serve as the starting guess and in docs/touchdown.md)")
     problem, ref = touchdown_problem(case)
-    sol = solve_touchdown(problem, **solver_options)
+    if method == "asymptotic" and not problem.planar:
+        raise InputError("analysis.method", method, "'auto' or 'numeric' for an offset or yawed vessel with "
+                         "[seabed] model = 'touchdown' (the touchdown asymptotics are planar)")
+    if method == "asymptotic":
+        sol, note = solve_asymptotic(problem), "asymptotic touchdown composite requested (error O(eps^2))"
+    else:
+        sol = solve_touchdown(problem, **solver_options)
+        note = ("numeric touchdown solver (free lift-off, suspended length found), started from the planar "
+                "matched asymptotic composite")
+        if method == "auto" and not sol.success and problem.planar:
+            note = (f"auto: the numeric touchdown solver did not converge at epsilon = {problem.epsilon:.3g} "
+                    f"({sol.status.name}: {sol.message}); the asymptotic touchdown composite (error "
+                    f"O(epsilon^2) = O({problem.epsilon**2:.1e})) served instead")
+            sol = solve_asymptotic(problem)
     catenary, _ = _reference(case)
     scales = Scales(length=sol.suspended_length * ref.length, submerged_weight=ref.submerged_weight)
     setup = LaySetup(problem=sol.problem, scales=scales, catenary=catenary,
                      near_catenary=not problem.vessel_input_given)
-    extra = _extra(case, problem, ref, sol, scales) if sol.result.sol is not None else {}
-    note = ("numeric touchdown solver (free lift-off, suspended length found), started from the planar "
-            "matched asymptotic composite")
-    return LayResult(case=case, setup=setup, solution=sol, method="numeric", method_note=note,
+    evaluable = not isinstance(sol, TouchdownSolution) or sol.result.sol is not None
+    extra = _extra(case, problem, ref, sol, scales) if evaluable else {}
+    return LayResult(case=case, setup=setup, solution=sol, method=sol.method, method_note=note,
                      model="touchdown", extra=extra)
