@@ -6,9 +6,10 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.optimize import fsolve
 
-from heavyrod import ConvergenceError, InputError, RodProblem, SpecifiedRotation, SpecifiedTorque, Status
+from heavyrod import Branch, ConvergenceError, InputError, RodProblem, SpecifiedRotation, SpecifiedTorque, Status
 from heavyrod.forces import shear_force_balance
 from heavyrod.numeric import NumericSolution, RodSystem, solve
+from heavyrod.numeric.solver import branch_of
 from heavyrod.solution import sample_grid
 
 FIG2_END, FIG2_THETA1, FIG2_PSI1 = (0.75, 0.2, 0.1), 0.0, -np.pi / 2
@@ -242,3 +243,16 @@ def test_throw_raises_convergence_error():
 def test_bad_options_raise_input_error(option, value):
     with pytest.raises(InputError, match=option):
         solve(fig2(0.05), **{option: value})
+
+
+# -- branches -----------------------------------------------------------------------------------------
+def test_default_solutions_are_on_the_tensile_branch(fig2_001):
+    assert branch_of(fig2_001) is Branch.TENSILE and fig2_001.C[0] < 0
+
+
+def test_compressive_request_never_returns_the_tensile_branch_silently():
+    sol = solve(fig2(0.05, branch=Branch.COMPRESSIVE))
+    if sol.success:
+        assert branch_of(sol) is Branch.COMPRESSIVE
+    else:
+        assert sol.status in (Status.WRONG_BRANCH, Status.CONTINUATION_FAILED, Status.MAX_ITERATIONS)

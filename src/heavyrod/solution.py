@@ -41,6 +41,9 @@ class Status(enum.Enum):
     NO_SOLUTION = ("The asymptotic solution does not exist for this end geometry (no root of the "
                    "matching equations, or a boundary-layer constant out of range); use the numerical "
                    "solver.")
+    WRONG_BRANCH = ("The solver converged, but to the other catenary branch (concave up vs concave down) "
+                    "than requested; the requested branch may not exist here (a compressive rod has no "
+                    "clamp boundary layers at small epsilon). Try the other branch or a larger epsilon.")
     ASYMPTOTIC = ("Truncated matched asymptotic expansion: an approximation with error O(epsilon^2) in "
                   "position; see diagnostics.error_estimate.")
 

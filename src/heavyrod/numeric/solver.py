@@ -10,11 +10,12 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+import warnings
 
 import numpy as np
 
-from ..errors import ConvergenceError, InputError
-from ..problem import RodProblem
+from ..errors import ConvergenceError, InputError, ValidityWarning
+from ..problem import Branch, RodProblem
 from ..solution import Diagnostics, RodSolution, Status, check_solution
 from .collocation import solve_collocation
 from .continuation import continue_in_epsilon
@@ -23,7 +24,7 @@ from .guess import Guess, guess_from_solution, hermite_guess
 from .mesh import graded_mesh
 from .solution import NumericSolution
 
-__all__ = ["solve", "CONTINUATION_START"]
+__all__ = ["solve", "branch_of", "CONTINUATION_START"]
 
 CONTINUATION_START = 0.3       # epsilon where the Hermite guess starts the continuation
 _CONTINUATION_TOL = 1e-5       # accuracy of the intermediate continuation steps
@@ -96,7 +97,10 @@ def _asymptotic_guess(problem: RodProblem, notes: list[str]) -> Guess | None:
     except ImportError:
         return None
     try:
-        composite = asymptotic_solve(problem)
+        with warnings.catch_warnings():
+            # the composite is only a starting point here: its validity warnings do not concern the user
+            warnings.simplefilter("ignore", ValidityWarning)
+            composite = asymptotic_solve(problem)
     except Exception as exc:  # a failing optional guess must not break the numerical solve
         notes.append(f"asymptotic initial guess unavailable ({type(exc).__name__}: {exc})")
         return None
@@ -157,6 +161,9 @@ def _finish(problem, result, notes, start, tol, throw) -> NumericSolution:
         if not math.isfinite(checks.max) or checks.max > max(_CHECK_FACTOR * tol, _CHECK_FLOOR):
             status = Status.CHECK_FAILED
             notes.append(f"a-posteriori check failed: {checks}")
+        elif branch_of(provisional) is not problem.branch:
+            status = Status.WRONG_BRANCH
+            notes.append(f"requested the {problem.branch.value} branch, found the {branch_of(provisional).value} one")
     else:
         elapsed = time.perf_counter() - start
         checks = None
@@ -168,6 +175,16 @@ def _finish(problem, result, notes, start, tol, throw) -> NumericSolution:
     if throw and status is not Status.SUCCESS:
         raise ConvergenceError(f"{status.value} ({'; '.join(notes)})", solution)
     return solution
+
+
+def branch_of(solution: RodSolution) -> Branch:
+    """Which branch a solution is on: tensile (concave up, Y below the chord in s on average) or
+    compressive (concave down, above it) -- the shape of the two catenaries of Section 3.1 (for a
+    tensile catenary t_y = (s - c_y)/|s j - C| increases along s, so Y(s) is convex)."""
+    s = np.linspace(0.0, 1.0, 201)
+    Y = solution.derivative(s, 0)[1]
+    sag = np.mean(Y - (Y[0] + s * (Y[-1] - Y[0])))
+    return Branch.TENSILE if sag <= 0.0 else Branch.COMPRESSIVE
 
 
 def _finite(result) -> bool:
