@@ -196,7 +196,7 @@ def test_facade_dispatches_and_validates():
     assert np.max(np.abs(asymptotic.position(s) - numeric.position(s))) < 30 * p.epsilon**2
     # the composite meets the TDP conditions to the order of the expansion: theta(0) = O(eps^3),
     # R''(0) = O(eps^2) (docs/touchdown.md)
-    assert_allclose(asymptotic.derivative(0.0, 1), [1, 0, 0], atol=p.epsilon**2)
+    assert_allclose(asymptotic.derivative(0.0, 1), [1, 0, 0], atol=p.epsilon**3 / BETA**4.5)
     M = np.linalg.norm(asymptotic.bending_moment(s), axis=0)
     assert M[0] < 1e-3 * M.max()
     with pytest.raises(InputError, match="method"):
