@@ -32,7 +32,7 @@ Condensed Newton system (``n`` columns per mesh node, ``k`` parameter columns at
 from __future__ import annotations
 
 import dataclasses
-import time
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Callable
@@ -138,7 +138,7 @@ class CollocationPolynomial:
         coef = np.take(self._coef[components], i, axis=1)                        # (n, m, s+1)
         degree = coef.shape[2] - 1
         # d^nu/dtheta^nu of sum_k c_k theta^k = sum_k c_k k!/(k-nu)! theta^(k-nu), by Horner
-        factor = [float(np.prod(np.arange(k - nu + 1, k + 1))) for k in range(degree + 1)]
+        factor = [math.perm(k, nu) for k in range(degree + 1)]
         val = factor[degree] * coef[:, :, degree]
         for k in range(degree - 1, nu - 1, -1):
             val = val * theta + factor[k] * coef[:, :, k]
@@ -568,7 +568,9 @@ def solve_collocation(fun, bc, x, y, p=None, *, fun_jac=None, bc_jac=None, tol: 
     stages : Gauss points per interval (order 2 stages at mesh points, stages + 1 in between).
     max_iterations : Newton iterations per mesh.
     max_refinements : number of mesh adaptations before giving up (Status.MAX_NODES).
-    newton_tol : Newton stops when the scaled correction is below this (default tol / 100).
+    newton_tol : Newton on the halved mesh (whose solution is returned) stops when the scaled correction
+        is below this (default tol / 100).  On the coarse mesh tol / 10 suffices: its Newton error only
+        enlarges the error estimate, which compares it with the halved-mesh solution.
     """
     x = np.asarray(x, float)
     if x.ndim != 1 or x.size < 2 or not np.all(np.diff(x) > 0):
@@ -601,7 +603,7 @@ def solve_collocation(fun, bc, x, y, p=None, *, fun_jac=None, bc_jac=None, tol: 
             return _failure(Status.MAX_NODES, best, x, n, p, iterations, refinement - 1,
                             f"the next mesh needs {2 * x.size - 1} nodes > max_nodes = {max_nodes}")
         yv, Yv = _state_from_function(guess, x, tab, n)
-        out = _newton(prob, x, _State(yv, Yv, p), tab, newton_tol, max_iterations)
+        out = _newton(prob, x, _State(yv, Yv, p), tab, max(newton_tol, 0.1 * tol), max_iterations)
         iterations += out.iterations
         if out.status is not Status.SUCCESS:
             return _failure(out.status, best or _last(out, x, tab), x, n, p, iterations, refinement,
