@@ -58,25 +58,13 @@ def _assemble(problem: RodProblem, s, R, t, dt, C, Tw) -> Guess:
 
 def guess_from_solution(problem: RodProblem, solution: RodSolution) -> Guess:
     """Guess from any :class:`RodSolution` (an asymptotic composite, or a numerical solution at another
-    epsilon or geometry): R, R' and eps R'' evaluated directly at the requested points, phi (rotation
-    condition) interpolated from Eq. (B8) integrated on a grid graded into the layers; C and Tw taken
-    over (Tw is the given one for a specified torque)."""
-    system = RodSystem(problem)
-    eps = problem.epsilon
+    epsilon or geometry): R, R', R'' tabulated on a grid graded into the layers of ``problem`` and
+    interpolated; C and Tw taken over (Tw is the given one for a specified torque)."""
+    eps = min(problem.epsilon, solution.problem.epsilon)
+    s = sample_grid(eps, n=801, n_layer=200)
+    R, t, dt = (np.asarray(solution.derivative(s, nu), float) for nu in (0, 1, 2))
     Tw = float(solution.total_twist) if problem.given_total_twist is None else problem.given_total_twist
-    p = np.concatenate([solution.C, [Tw]]) if system.rotation else np.array(solution.C, float)
-    phi_s = phi_table = None
-    if system.rotation:
-        phi_s = sample_grid(min(eps, solution.problem.epsilon), n=801, n_layer=200)
-        phi_table = _phi_table(problem, phi_s, solution.derivative(phi_s, 1), solution.derivative(phi_s, 2), Tw)
-
-    def state(x):
-        rows = [solution.derivative(x, 0), solution.derivative(x, 1), eps * solution.derivative(x, 2)]
-        if phi_table is not None:
-            rows.append(np.interp(x, phi_s, phi_table)[None, :])
-        return np.concatenate(rows)
-
-    return Guess(state, p)
+    return _assemble(problem, s, R, t, dt, np.asarray(solution.C, float), Tw)
 
 
 def fit_C(problem: RodProblem, s, t, dt, ddt, Tw: float) -> np.ndarray:
