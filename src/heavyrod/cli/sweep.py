@@ -74,13 +74,13 @@ def sweep_command(
 ) -> None:
     """Parameter sweep over a base case (dimensionless problem or lay case); rerun to resume."""
     if (plot_path is None) != (var is None):
-        raise InputError("--plot" if plot_path is None else "--var", plot_path or var,
-                         "--plot PATH together with --var NAME")
+        raise InputError("--plot" if plot_path is None else "--var", None, "--plot PATH together with --var NAME")
+    engine = _engine(workers, scheduler)          # checks the flags; nothing starts before `with`
     spec = load_sweep(sweep_file)
     store = default_store_path(out)
     shape = " x ".join(f"{d.size} {d.name}" for d in spec.dimensions)
     _say(f"{spec.size} points ({shape}); store {store}")
-    with _engine(workers, scheduler) as client:
+    with engine as client:
         if client is not None:
             link = getattr(client, "dashboard_link", None)
             _say(f"Dask cluster {client.scheduler.address}; dashboard {link or 'not available (install bokeh)'}")

@@ -279,8 +279,8 @@ def _range_values(key: str, spec: dict) -> list:
         raise InputError(name, spec, "a range with exactly one of num (points, ends included) or step")
     if "num" in spec:
         num = spec["num"]
-        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
-            raise InputError(f"{name}.num", num, "an integer >= 1 (the number of points)")
+        if isinstance(num, bool) or not isinstance(num, int) or not 1 <= num <= _MAX_POINTS:
+            raise InputError(f"{name}.num", num, f"an integer in [1, {_MAX_POINTS}] (the number of points)")
         if num > 1 and start == stop:
             raise InputError(name, spec, "start != stop when num > 1")
     else:
@@ -290,6 +290,8 @@ def _range_values(key: str, spec: dict) -> list:
         n_float = (stop - start) / step
         if n_float < -1e-9:
             raise InputError(name, spec, "a non-empty range: step must go from start towards stop")
+        if not n_float < _MAX_POINTS:
+            raise InputError(f"{name}.step", spec["step"], f"a step giving at most {_MAX_POINTS} points")
         num = int(math.floor(n_float + 1e-9)) + 1
         stop = start + (num - 1) * step
     if spacing == "log":
@@ -362,7 +364,10 @@ def _base(top: dict, sweep: dict, base_dir: Path | None) -> dict:
         raise InputError("sweep.base", ref, "the path of the base case file (relative to the sweep file)")
     from ..config import load_toml
     path = Path(ref) if base_dir is None else base_dir / ref
-    return load_toml(path)
+    try:
+        return load_toml(path)
+    except InputError as exc:
+        raise InputError("sweep.base", ref, f"{exc.expected} [{path}]") from None
 
 
 def _option(sweep: dict, key: str, default, check, expected: str):
@@ -447,5 +452,8 @@ def load_sweep(path: str | os.PathLike) -> SweepSpec:
     """Read and validate a sweep file (see the module docstring)."""
     from ..config import load_toml
     path = Path(path)
-    mapping = load_toml(path)
+    try:
+        mapping = load_toml(path)
+    except InputError as exc:
+        raise InputError("sweep file", str(path), exc.expected) from None
     return spec_from_mapping(mapping, base_dir=path.parent, source_text=path.read_text(encoding="utf-8"))
