@@ -235,3 +235,15 @@ def test_shipped_lay_example_runs_and_matches_direct_analyses(tmp_path):
     at = {"vessel.stern_angle": 78.0, "environment.water_depth": 2000.0}
     assert ds["top_tension"].sel(at).item() == ref["top_tension"]
     assert ds["max_bending_moment"].sel(at).item() == ref["max_bending_moment"]
+
+
+def test_shipped_epsilon_twist_example_follows_eq_5(tmp_path):
+    """phi1 = 2 pi Tw + the geometric twist of the shape (Eq. 5); the shape depends on Tw only through
+    Q = epsilon^2 2 pi kappa Tw (Eq. 9), so a step of 45 deg in phi1 is a step of 1/8 in Tw, up to a
+    coupling that vanishes as epsilon -> 0."""
+    ds = run_sweep(load_sweep(EXAMPLES / "sweeps" / "epsilon_twist.toml"), tmp_path / "et.nc").dataset
+    assert ds["converged"].all()
+    deviation = np.abs(ds["total_twist"].diff("problem.phi1_deg") - 0.125).max("problem.phi1_deg").values
+    assert (np.diff(deviation) > 0).all()                      # grows with epsilon (ascending axis)
+    assert deviation[0] < 1e-3 and deviation[-1] < 0.03
+
