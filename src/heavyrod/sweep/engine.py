@@ -1,11 +1,12 @@
-"""Execution: chunks of neighbouring points, each solved in order with warm starts; chunks distributed.
+"""Execution: chunks of neighbouring points, each solved in order; chunks distributed.
 
 The plan depends on the sweep definition only, never on the engine: points are grouped by all but
-the last dimension and split into runs of ``chunk_size`` along the last one.  A chunk is solved in
-order, each point warm-started from the previous converged one (a failed warm start falls back to a
-cold start), so a point's result depends on its chunk only -- in-process and on any Dask cluster the
-same chunks give the same numbers.  On a resumed sweep a chunk holds only its missing points; their
-warm starts differ, so resumed points agree with an uninterrupted run to the solver tolerance.
+the last dimension and split into runs of ``chunk_size`` along the last one.  A chunk is one task,
+solved in order; with ``warm_start`` each point starts from the previous converged one (a failed
+warm start falls back to a cold start).  A point's result therefore depends on its chunk only, and
+in-process and on any Dask cluster the same chunks give the same numbers.  On a resumed sweep a chunk
+holds only its missing points, so with warm starts resumed points agree with an uninterrupted run to
+the solver tolerance (without them, exactly).
 
 Engines: in-process (``client=None``); a :class:`distributed.LocalCluster` of worker processes on the
 loopback interface (:func:`local_cluster`); an existing scheduler (:func:`connect`).  Tasks are
