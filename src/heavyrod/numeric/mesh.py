@@ -28,7 +28,7 @@ def graded_mesh(epsilon: float, C, *, tol: float = 1e-8, order: int = 7, outer_s
     """
     scale = min((tol / 1e-8) ** (1.0 / order), 4.0)
     l0, l1 = layer_widths(epsilon, C)
-    outer = min(outer_step * scale, 0.1)
+    outer = min(outer_step * scale, outer_step)
 
     def march(width):
         h = min(layer_step * scale * width, outer)

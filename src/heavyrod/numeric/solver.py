@@ -15,7 +15,7 @@ import warnings
 import numpy as np
 
 from ..errors import ConvergenceError, InputError, ValidityWarning
-from ..problem import Branch, RodProblem
+from ..problem import Branch, RodProblem, SpecifiedTorque
 from ..solution import Diagnostics, RodSolution, Status, check_solution
 from .collocation import solve_collocation
 from .continuation import continue_in_epsilon
@@ -68,7 +68,7 @@ def solve(problem: RodProblem, *, tol: float = 1e-8, max_nodes: int = 20000,
 
     result = None
     if guess is not None:
-        result = _collocate(problem, guess, **options)
+        result = _collocate_twist_safe(problem, guess, notes, **options)
         if result.status in _NEWTON_FAILURES:
             notes.append(f"solve from the initial guess failed ({result.status.name}); trying continuation")
     if result is None or result.status in _NEWTON_FAILURES:
@@ -119,6 +119,23 @@ def _collocate(problem: RodProblem, guess: Guess, *, tol, max_nodes, stages, max
                              max_iterations=max_iterations)
 
 
+def _collocate_twist_safe(problem: RodProblem, guess: Guess, notes: list[str], **options):
+    """:func:`_collocate`; if Newton fails under the rotation condition, find the shape first with Tw
+    frozen at its guessed value (a specified torque), then release Tw.  The rotation condition couples
+    Tw to the near-singular integral of Eq. (5), which a poor guess can send far off."""
+    result = _collocate(problem, guess, **options)
+    if result.status not in _NEWTON_FAILURES or not problem.rotation_specified:
+        return result
+    frozen = dataclasses.replace(problem, twist=SpecifiedTorque(float(guess.p[3])))
+    n = RodSystem(frozen).n_states
+    shape = _collocate(frozen, Guess(lambda x: guess.state(x)[:n], guess.p[:3]), **options)
+    if not shape.success:
+        return result
+    notes.append(f"epsilon = {problem.epsilon:g}: shape found at frozen Tw first")
+    return _collocate(problem, guess_from_solution(problem, NumericSolution(frozen, shape, Status.SUCCESS, None)),
+                      **options)
+
+
 def _continuation(problem: RodProblem, notes: list[str], **options):
     """Hermite guess at max(eps, 0.3), continuation down to eps (intermediate steps at a loose tol).
     Returns the CollocationResult at eps, or the last one reached with Status.CONTINUATION_FAILED."""
@@ -126,7 +143,8 @@ def _continuation(problem: RodProblem, notes: list[str], **options):
     eps0 = max(eps_target, CONTINUATION_START)
     loose = dict(options, tol=max(options["tol"], _CONTINUATION_TOL))
     first_problem = dataclasses.replace(problem, epsilon=eps0)
-    first = _collocate(first_problem, hermite_guess(first_problem), **(options if eps0 == eps_target else loose))
+    first_options = options if eps0 == eps_target else loose
+    first = _collocate_twist_safe(first_problem, hermite_guess(first_problem), notes, **first_options)
     if not first.success:
         notes.append(f"continuation: the start at epsilon = {eps0:g} failed ({first.status.name})")
         return first

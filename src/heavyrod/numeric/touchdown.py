@@ -17,15 +17,17 @@ Parameters::                   p = (c_x, c_y, c_z[, Tw], ell)
 
 Boundary conditions::
 
-    TDP    x = 0:  Y = 0, Z = 0 (2)   t = i (3)   w_y = 0 (1, moment-free)   [phi = 0 (1)]
-    vessel x = 1:  R = A1 (3)          t = B1 (3)                              [phi = phi1 (1)]
+    TDP    x = 0:  Y = 0 (1)   t = i (3)   w_y = 0 (1, moment-free)             [phi = 0 (1)]
+                   lateral = "free": w_z = 0 (1)  |  lateral = "fixed": Z = 0 (1)
+    vessel x = 1:  R = A1 (3)  t = B1 (3)                                       [phi = phi1 (1)]
     vessel input:  top tension (Eq. 12 at x = 1) | -c_x = H | X(1) - X(0) = layback      (1)
 
-Count: rotation 10 states + 5 parameters = 15 conditions; torque 9 + 4 = 13.  X(0) (the TDP place)
-is free.  The full tangent is imposed at both ends (as in the clamped solver, see
-:mod:`heavyrod.numeric.formulation`), so |t| = 1 and t.w = 0 hold exactly; only the vertical
-component of the curvature is pinned at the TDP (w_x follows from t.w = 0, w_z is the lateral
-curvature the laid line takes up, zero for planar lays).
+Count: rotation 10 states + 5 parameters = 15 conditions; torque 9 + 4 = 13.  X(0) (the TDP place) is
+free, and with lateral = "free" Z(0) too (its lateral offset from the route).  The full tangent is
+imposed at both ends (as in the clamped solver, see :mod:`heavyrod.numeric.formulation`), so |t| = 1
+and t.w = 0 hold exactly, and w_x(0) = (t.w)(0) = 0 follows: "free" gives R''(0) = 0 in full;
+"fixed" leaves w_z(0), the lateral curvature the laid line takes up (zero for planar lays, where the
+two modes coincide).
 """
 from __future__ import annotations
 
@@ -73,6 +75,10 @@ class TouchdownSystem:
     @property
     def rotation(self) -> bool:
         return self.problem.rotation_specified
+
+    @property
+    def lateral_free(self) -> bool:
+        return self.problem.lateral == "free"
 
     @property
     def n_states(self) -> int:
@@ -157,7 +163,7 @@ class TouchdownSystem:
     def bc(self, ya, yb, p) -> np.ndarray:
         pr = self.problem
         C, Tw, ell = self.unpack(p)
-        r = [ya[1:3], ya[_T] - pr.B0, [ya[7]]]
+        r = [[ya[1], ya[8] if self.lateral_free else ya[2]], ya[_T] - pr.B0, [ya[7]]]
         if self.rotation:
             r.append([ya[_PHI]])
         r += [yb[_R] - pr.A1, yb[_T] - pr.B1]
@@ -181,7 +187,8 @@ class TouchdownSystem:
         n, k = self.n_states, self.n_parameters
         C, Tw, ell = self.unpack(p)
         Ja, Jb, Jp = np.zeros((n + k, n)), np.zeros((n + k, n)), np.zeros((n + k, k))
-        Ja[0, 1] = Ja[1, 2] = 1.0
+        Ja[0, 1] = 1.0
+        Ja[1, 8 if self.lateral_free else 2] = 1.0
         Ja[2:5, 3:6] = np.eye(3)
         Ja[5, 7] = 1.0
         row = 6
@@ -212,7 +219,8 @@ class TouchdownChecks:
     """Touchdown-specific a-posteriori checks (on top of :func:`~heavyrod.solution.check_solution` of the
     equivalent clamped problem, which covers Eq. 13, the clamp conditions, |R'| = 1 and the twist).
 
-    tdp_curvature : |R''(0).j| (the moment-free condition), reference units.
+    tdp_curvature : |R''(0)| (lateral = "free") or |R''(0).j| ("fixed"): the moment-free condition,
+        reference units.
     vessel_input_residual : |the vessel condition| (top tension, H or layback).
     """
 
@@ -247,9 +255,10 @@ class TouchdownSolution(TouchdownQuantities, RodSolution):
         self.C_reference = np.array(C, float)
         self.suspended_length = float(ell)
         self.total_twist = float(Tw)
-        self.tdp_position = float(result.sol(0.0)[0, 0]) if result.sol is not None else float("nan")
+        tdp = result.sol(0.0)[:, 0] if result.sol is not None else np.full(3, np.nan)
+        self.tdp_position, self.tdp_lateral_offset = float(tdp[0]), float(tdp[2])
         try:
-            self.problem = touchdown_problem.equivalent_problem(ell, self.tdp_position)
+            self.problem = touchdown_problem.equivalent_problem(ell, self.tdp_position, self.tdp_lateral_offset)
         except InputError:
             # a failed solve with an impossible length: keep the interface usable (a reachable length),
             # the status says it failed
@@ -266,14 +275,14 @@ class TouchdownSolution(TouchdownQuantities, RodSolution):
         return self.result.sol(np.atleast_1d(np.asarray(x, float)), nu)
 
     def derivative(self, s, nu: int = 0) -> np.ndarray:
-        """R^(nu)(s) of the equivalent clamped rod (own length scale): (R_ref(ell s) - TDP)/ell, t,
+        """R^(nu)(s) of the equivalent clamped rod (own length scale): (R_ref(ell s) - R_ref(0))/ell, t,
         ell w/eps, (ell/eps) dw/dx."""
         scalar = np.ndim(s) == 0
         s = np.atleast_1d(np.asarray(s, float))
         ell, eps = self.suspended_length, self.touchdown_problem.epsilon
         if nu == 0:
             y = self.state(s)
-            out = (y[_R] - np.array([self.tdp_position, 0.0, 0.0])[:, None]) / ell
+            out = (y[_R] - self.tdp[:, None]) / ell
         elif nu == 1:
             out = self.state(s)[_T]
         elif nu == 2:
@@ -353,7 +362,8 @@ def _finish(sol: TouchdownSolution, t_start: float, notes: list[str], iterations
         checks = check_solution(sol)
         ya, yb = sol.state(0.0)[:, 0], sol.state(1.0)[:, 0]
         C, _, ell = sol.system.unpack(result.p)
-        td = TouchdownChecks(tdp_curvature=float(abs(ya[7]) / problem.epsilon),
+        curvature = ya[_W] if sol.system.lateral_free else ya[7]
+        td = TouchdownChecks(tdp_curvature=float(np.linalg.norm(curvature) / problem.epsilon),
                              vessel_input_residual=float(abs(sol.system._vessel_condition(ya, yb, C, ell))))
         finite = np.all(np.isfinite(result.y)) and np.all(np.isfinite(result.p))
         if status is Status.SUCCESS and not finite:
