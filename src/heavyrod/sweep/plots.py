@@ -48,6 +48,13 @@ def _reduced(da, keep: tuple[str, ...], reduce: str):
         return getattr(da, reduce)(dim=others, skipna=True).transpose(*keep)
 
 
+def _value_label(ds, dim: str, value) -> str:
+    """``dim = value unit`` for a legend, numbers to 6 significant digits."""
+    units = ds[dim].attrs.get("units", "")
+    text = f"{value:.6g}" if isinstance(value, (int, float, np.number)) else str(value)
+    return f"{dim} = {text} {units}".rstrip()
+
+
 def _positions(ds, dim: str) -> tuple[np.ndarray, list[str] | None]:
     """Numeric positions of a coordinate; labels (strings) are placed at 0, 1, 2, ..."""
     values = ds[dim].values
@@ -109,15 +116,15 @@ def line_figure(ds, var: str, x: str | None = None, hue: str | None = None, *, r
     xs, xlabels = _positions(ds, x)
     fig = Figure(figsize=(6.4, 4.0), layout="constrained")
     ax = fig.add_subplot()
-    hue_values = [None] if hue is None else list(ds[hue].values)
-    for row, label in zip(field, hue_values):
-        ax.plot(xs, row, "o-", markersize=3, label=None if label is None else f"{hue} = {label}")
+    labels = [None] if hue is None else [_value_label(ds, hue, v) for v in ds[hue].values]
+    for row, label in zip(field, labels):
+        ax.plot(xs, row, "o-", markersize=3, label=label)
         bad = ~np.isfinite(row)
         if bad.any():
             ax.plot(xs[bad], np.full(bad.sum(), np.nanmin(field) if np.isfinite(field).any() else 0.0),
                     "x", color="red")
     if hue is not None:
-        ax.legend(fontsize="x-small")
+        ax.legend(fontsize="x-small", ncol=2 if len(labels) > 5 else 1)
     if xlabels:
         ax.set_xticks(xs, xlabels, rotation=30)
     others = [d for d in dims if d not in keep]
