@@ -10,7 +10,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from heavyrod import ConvergenceError, InputError, SpecifiedRotation, SpecifiedTorque, Status, check_solution
-from heavyrod.numeric.touchdown import solve_touchdown
+from heavyrod.numeric.touchdown import TouchdownSystem, solve_touchdown
 from heavyrod.touchdown import TouchdownProblem
 
 THETA1 = math.radians(80.0)
@@ -28,7 +28,7 @@ def problem(eps=0.005, **kw) -> TouchdownProblem:
     (dict(sigma=1.0), "sigma"), (dict(kappa=0.0), "kappa"), (dict(top_tension=1.2, layback=0.5), "layback"),
     (dict(top_tension=0.1), "top_tension"), (dict(horizontal_tension=-1.0), "horizontal_tension"),
     (dict(layback=0.0), "layback"), (dict(twist="free"), "twist"),
-    (dict(lateral_offset=float("inf")), "lateral_offset"),
+    (dict(lateral_offset=float("inf")), "lateral_offset"), (dict(lateral="sliding"), "lateral"),
 ])
 def test_bad_input_names_the_parameter(kw, name):
     args = dict(epsilon=0.01, clamp_height=A2, theta1=THETA1) | kw
@@ -66,11 +66,87 @@ def test_free_boundary_conditions_and_vessel_input_hold(kw):
     assert sol.tdp_reaction[1] > 0                                      # the floor pushes up at the TDP
 
 
-def test_equivalent_clamped_problem_reproduces_the_solution():
+@pytest.mark.parametrize("lateral", ["free", "fixed"])
+@pytest.mark.parametrize("twist", [SpecifiedRotation(0.3), SpecifiedTorque(0.2)], ids=["rotation", "torque"])
+@pytest.mark.parametrize("vessel", [{}, dict(horizontal_tension=0.3), dict(layback=0.5)])
+def test_jacobians_match_finite_differences(lateral, twist, vessel):
+    """bc_jac and fun_jac against central differences at a random (not a solution) state."""
+    system = TouchdownSystem(problem(0.02, lateral_offset=0.03, psi1=0.1, twist=twist, lateral=lateral,
+                                     sigma=0.2, water_depth=1.2 * A2, **vessel))
+    rng = np.random.default_rng(8)
+    n, k = system.n_states, system.n_parameters
+    ya, yb, p = rng.normal(size=n), rng.normal(size=n), rng.normal(size=k) + np.r_[np.zeros(k - 1), 2.0]
+    x, y = np.linspace(0.1, 0.9, 3), rng.normal(size=(n, 3)) * 0.5
+    h = 1e-6
+
+    def central(f, z):
+        cols = []
+        for i in range(z.size):
+            dz = np.zeros_like(z)
+            dz[i] = h
+            cols.append((f(z + dz) - f(z - dz)) / (2 * h))
+        return np.stack(cols, axis=-1)
+
+    Ja, Jb, Jp = system.bc_jac(ya, yb, p)
+    assert Ja.shape == (n + k, n)
+    assert_allclose(Ja, central(lambda z: system.bc(z, yb, p), ya), atol=1e-7)
+    assert_allclose(Jb, central(lambda z: system.bc(ya, z, p), yb), atol=1e-7)
+    assert_allclose(Jp, central(lambda z: system.bc(ya, yb, z), p), atol=1e-7)
+    dfy, dfp = system.fun_jac(x, y, p)
+    for j in range(x.size):
+        fy = central(lambda z: system.fun(x[j:j + 1], z[:, None], p)[:, 0], y[:, j])
+        fp = central(lambda z: system.fun(x[j:j + 1], y[:, j:j + 1], z)[:, 0], p)
+        assert_allclose(dfy[:, :, j], fy, rtol=1e-6, atol=1e-5)
+        assert_allclose(dfp[:, :, j], fp, rtol=1e-6, atol=1e-5)
+
+
+def test_free_lateral_tdp_is_moment_free_in_3d():
+    """lateral = "free" (the default): the TDP slides across the route, R''(0) = 0 in full and the
+    bending moment vanishes there; "fixed": Z(0) = 0 and the laid line takes up a lateral moment."""
+    free = solve_touchdown(problem(0.005, lateral_offset=0.04, psi1=0.15))
+    fixed = solve_touchdown(problem(0.005, lateral_offset=0.04, psi1=0.15, lateral="fixed"))
+    assert free.touchdown_problem.lateral == "free"
+    s = np.linspace(0, 1, 2001)
+    for sol in (free, fixed):
+        assert sol.converged, sol.message
+        assert sol.diagnostics.checks.max < 1e-7 and sol.touchdown_checks.max < 1e-9
+        y0 = sol.state(0.0)[:, 0]
+        assert abs(y0[1]) < 1e-12
+        assert_allclose(y0[3:6], [1, 0, 0], atol=1e-12)
+        assert_allclose(sol.state(1.0)[0:3, 0], sol.touchdown_problem.A1, atol=1e-10)
+        assert_allclose(sol.tdp, y0[0:3], atol=1e-15)
+    M_free = np.linalg.norm(free.bending_moment(s), axis=0)
+    M_fixed = np.linalg.norm(fixed.bending_moment(s), axis=0)
+    assert M_free[0] <= 1e-6 * M_free.max()
+    assert np.linalg.norm(free.derivative(0.0, 2)) < 1e-9
+    assert free.tdp_lateral_offset > 0.01                 # the TDP slid towards the offset vessel
+    assert fixed.tdp_lateral_offset == 0.0
+    assert M_fixed[0] > 0.1 * M_fixed.max()               # the lateral moment the laid line takes up
+    # a frictionless floor cannot push sideways: the lateral point reaction all but vanishes (it is
+    # O(1) with "fixed", where it turns the catenary plane back onto the route)
+    assert abs(free.tdp_reaction[2]) < 1e-2 * abs(fixed.tdp_reaction[2])
+
+
+@pytest.mark.parametrize("kw", [{}, dict(top_tension=1.2), dict(layback=0.5)])
+def test_planar_lays_are_identical_in_both_lateral_modes(kw):
+    """No offset, yaw or clamp twist: the line stays in the route's vertical plane in both modes."""
+    free, fixed = (solve_touchdown(problem(0.005, lateral=lateral, **kw)) for lateral in ("free", "fixed"))
+    assert free.converged and fixed.converged
+    s = np.linspace(0, 1, 301)
+    for nu in (0, 1, 2):
+        assert_allclose(free.derivative(s, nu), fixed.derivative(s, nu), atol=1e-12)
+    assert_allclose(free.C_reference, fixed.C_reference, atol=1e-13)
+    assert_allclose([free.suspended_length, free.tdp_position, free.total_twist],
+                    [fixed.suspended_length, fixed.tdp_position, fixed.total_twist], atol=1e-13)
+    assert abs(free.tdp_lateral_offset) < 1e-14
+
+
+@pytest.mark.parametrize("lateral", ["free", "fixed"])
+def test_equivalent_clamped_problem_reproduces_the_solution(lateral):
     """The clamped solver, given the touchdown solution's length and TDP, finds the same rod."""
     from heavyrod.numeric import solve
 
-    sol = solve_touchdown(problem(0.01, lateral_offset=0.03, psi1=0.1))
+    sol = solve_touchdown(problem(0.01, lateral_offset=0.03, psi1=0.1, lateral=lateral))
     clamped = solve(sol.problem)
     assert clamped.converged
     s = np.linspace(0, 1, 201)
@@ -121,10 +197,11 @@ def test_planar_symmetry():
     assert abs(sol.total_twist) < 1e-12 and abs(sol.C[2]) < 1e-12
 
 
-def test_mirror_symmetry():
-    """a3 -> -a3, psi1 -> -psi1 mirrors z and flips Tw (phi1 = 0)."""
-    a = solve_touchdown(problem(0.005, lateral_offset=0.04, psi1=0.15))
-    b = solve_touchdown(problem(0.005, lateral_offset=-0.04, psi1=-0.15))
+@pytest.mark.parametrize("lateral", ["free", "fixed"])
+def test_mirror_symmetry(lateral):
+    """a3 -> -a3, psi1 -> -psi1 mirrors z (and the TDP's lateral offset) and flips Tw (phi1 = 0)."""
+    a = solve_touchdown(problem(0.005, lateral_offset=0.04, psi1=0.15, lateral=lateral))
+    b = solve_touchdown(problem(0.005, lateral_offset=-0.04, psi1=-0.15, lateral=lateral))
     assert a.converged and b.converged and abs(a.total_twist) > 1e-4
     s = np.linspace(0, 1, 201)
     Ra, Rb = a.position(s), b.position(s)
@@ -132,6 +209,7 @@ def test_mirror_symmetry():
     assert_allclose(Rb[2], -Ra[2], atol=1e-9)
     assert_allclose(b.total_twist, -a.total_twist, atol=1e-8)
     assert_allclose([b.suspended_length, b.tdp_position], [a.suspended_length, a.tdp_position], atol=1e-10)
+    assert_allclose(b.tdp_lateral_offset, -a.tdp_lateral_offset, atol=1e-10)
 
 
 def test_specified_torque_matches_the_rotation_solution():
@@ -190,6 +268,9 @@ def test_facade_dispatches_and_validates():
 
     p = problem(0.002)
     numeric, asymptotic = solve(p), solve(p, method="asymptotic")
+    fixed = solve(dataclasses.replace(p, lateral="fixed"), method="asymptotic")
+    assert_allclose(fixed.position(np.linspace(0, 1, 51)), asymptotic.position(np.linspace(0, 1, 51)), atol=0)
+    assert asymptotic.tdp_lateral_offset == 0.0
     assert numeric.converged and asymptotic.status is Status.ASYMPTOTIC and asymptotic.success
     assert_allclose(asymptotic.suspended_length, numeric.suspended_length, atol=1e-5)
     s = np.linspace(0, 1, 501)

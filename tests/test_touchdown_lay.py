@@ -32,9 +32,9 @@ def weight_and_stiffness(E=207e9):
     return (m - m_f) * G, E * I
 
 
-def touchdown_mapping(**vessel) -> dict:
+def touchdown_mapping(lateral=None, **vessel) -> dict:
     mapping = copy.deepcopy(PIPE)
-    mapping["seabed"] = {"model": "touchdown"}
+    mapping["seabed"] = {"model": "touchdown"} | ({} if lateral is None else {"lateral": lateral})
     mapping["vessel"].update(vessel)
     return mapping
 
@@ -120,22 +120,44 @@ def test_tiny_bending_stiffness_tends_to_the_catenary():
     assert errors[1] < errors[0] / 5 and errors[1] < 1e-3
 
 
-def test_mirror_symmetry_of_offset_and_yaw():
-    results = [analyse(LayCase.from_mapping(touchdown_mapping(yaw=f"{k * 10} deg", lateral_offset=f"{k * 30} m")))
-               for k in (1, -1)]
+@pytest.mark.parametrize("lateral", ["free", "fixed"])
+def test_mirror_symmetry_of_offset_and_yaw(lateral):
+    results = [analyse(LayCase.from_mapping(touchdown_mapping(lateral, yaw=f"{k * 10} deg",
+                                                              lateral_offset=f"{k * 30} m"))) for k in (1, -1)]
     (p, q), (a, b) = (r.profile() for r in results), (r.summary() for r in results)
-    assert a["converged"] and b["converged"]
+    assert a["converged"] and b["converged"] and a["seabed_lateral"] == lateral
     assert_allclose(q["z"], -p["z"], atol=1e-6)
     assert_allclose(q["y"], p["y"], atol=1e-6)
     for key in ("top_tension", "max_bending_moment", "suspended_length", "tdp_position", "tdp_moment"):
         assert_allclose(b[key], a[key], rtol=1e-6, atol=1e-6, err_msg=key)
     assert_allclose(b["total_twist"], -a["total_twist"], atol=1e-8)
-    assert a["tdp_moment"] > 0  # out of the vertical plane the laid line takes up a lateral moment
+    assert_allclose(b["tdp_lateral_offset"], -a["tdp_lateral_offset"], atol=1e-6)
+    # the profile starts at the TDP (origin); the vessel sits 30 m across the route
+    assert_allclose([p["z"][0], p["z"][-1] + a["tdp_lateral_offset"]], [0.0, 30.0], atol=1e-6)
+    if lateral == "free":  # the TDP slides towards the vessel's side and lifts off moment-free
+        assert 20.0 < a["tdp_lateral_offset"] <= 30.0
+        assert a["tdp_moment"] <= 1e-6 * a["max_bending_moment"]
+    else:                  # held on the route, the laid line takes up a lateral moment
+        assert a["tdp_lateral_offset"] == 0.0
+        assert a["tdp_moment"] > 0.1 * a["max_bending_moment"]
+
+
+def test_lateral_modes_agree_for_the_planar_pipe(pipe_results):
+    _, free = pipe_results
+    fixed = analyse(LayCase.from_mapping(touchdown_mapping("fixed"))).summary()
+    free = free.summary()
+    assert free["seabed_lateral"] == "free" and fixed["seabed_lateral"] == "fixed"
+    for key in ("suspended_length", "layback", "tdp_position", "top_tension", "bottom_tension",
+                "max_sagbend_moment", "max_sagbend_moment_position", "vessel_clamp_moment"):
+        assert_allclose(fixed[key], free[key], rtol=1e-10, err_msg=key)
+    assert abs(free["tdp_lateral_offset"]) < 1e-9 and fixed["tdp_lateral_offset"] == 0.0
 
 
 @pytest.mark.parametrize("vessel, key", [
     ({"suspended_length": "1800 m"}, "vessel.suspended_length"),
     ({"top_tension": "100 kN"}, "vessel.top_tension"),
+    ({"lateral": "sliding"}, "seabed.lateral"),
+    ({"lateral": 1}, "seabed.lateral"),
 ])
 def test_bad_touchdown_input_names_the_key(vessel, key):
     with pytest.raises(InputError) as info:

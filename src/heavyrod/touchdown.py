@@ -2,11 +2,14 @@
 
 The paper's clamped model fixes the suspended length and clamps the line at the sea floor.  Here the
 line already laid on the (rigid, flat) sea floor ``Y = 0`` runs along the route ``B0 = i``; it lifts off
-at a touchdown point (TDP) ``(X_T, 0, 0)`` whose place ``X_T`` along the route is unknown, with tangent
-``B0`` and no bending moment in the vertical plane (``R''(0).j = 0``); the suspended length ``ell`` is
-unknown.  The vessel end is clamped as in the clamped model, and the vessel supplies one more quantity:
-the top tension, the horizontal tension or the layback (see docs/touchdown.md for the count of unknowns
-and conditions, and why, out of the vertical plane, the laid line acts as a clamp).
+at a touchdown point (TDP) ``(X_T, 0, Z_T)`` whose place ``X_T`` along the route is unknown, with tangent
+``B0``; the suspended length ``ell`` is unknown.  Laterally, two limits of the sea floor's lateral
+friction (``lateral``): ``"free"`` (frictionless, the default) -- the TDP's lateral offset ``Z_T`` from
+the route is unknown and the lift-off is moment-free in full, ``R''(0) = 0``; ``"fixed"`` (rigid
+friction) -- ``Z_T = 0`` and only the vertical-plane moment vanishes, ``R''(0).j = 0``, the laid line
+taking up a lateral moment at the TDP.  Planar lays are the same in both.  The vessel end is clamped as
+in the clamped model, and the vessel supplies one more quantity: the top tension, the horizontal
+tension or the layback (see docs/touchdown.md for the count of unknowns and conditions).
 
 Everything is dimensionless with a *reference* length ``Lref`` that does not depend on the unknown
 suspended length (the lay front end takes the near-catenary length of Eqs. 47-49 for the stern angle,
@@ -32,9 +35,11 @@ from .errors import InputError
 from .geometry import tangent_from_angles
 from .problem import RodProblem, SpecifiedRotation, SpecifiedTorque, TwistCondition, _finite
 
-__all__ = ["TouchdownProblem", "ReferenceCatenary", "TouchdownQuantities", "VESSEL_INPUTS", "solve_touchdown"]
+__all__ = ["TouchdownProblem", "ReferenceCatenary", "TouchdownQuantities", "VESSEL_INPUTS", "LATERAL_MODES",
+           "solve_touchdown"]
 
 VESSEL_INPUTS = ("top_tension", "horizontal_tension", "layback")
+LATERAL_MODES = ("free", "fixed")  # the TDP laterally: on a frictionless floor | held on the route
 
 
 @dataclass(frozen=True)
@@ -101,6 +106,9 @@ class TouchdownProblem:
     kappa : K/B (Eq. 2), > 0.    sigma : m_f/m in [0, 1).
     water_depth : D, the sea surface above the sea floor (Eq. 12); None: ``clamp_height``.
     vessel_position : x of the clamp along the route; None: the reference catenary's layback.
+    lateral : "free" (default): the TDP's lateral offset Z_T is unknown and R''(0) = 0 in full (a
+        frictionless floor laterally: no moment at the TDP); "fixed": Z_T = 0 and only R''(0).j = 0
+        (the laid line held on the route by friction takes up a lateral moment).  Planar: identical.
     """
 
     epsilon: float
@@ -116,6 +124,7 @@ class TouchdownProblem:
     sigma: float = 0.0
     water_depth: float | None = None
     vessel_position: float | None = None
+    lateral: str = "free"
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -134,6 +143,8 @@ class TouchdownProblem:
             raise InputError("kappa", self.kappa, "a finite number > 0")
         if not 0.0 <= self.sigma < 1.0:
             raise InputError("sigma", self.sigma, "a number in [0, 1) (sigma >= 1 floats)")
+        if self.lateral not in LATERAL_MODES:
+            raise InputError("lateral", self.lateral, f"one of {', '.join(map(repr, LATERAL_MODES))}")
         if not isinstance(self.twist, (SpecifiedRotation, SpecifiedTorque)):
             raise InputError("twist", self.twist, "SpecifiedRotation(phi1) or SpecifiedTorque(total_twist)")
         for name in ("water_depth", "vessel_position"):
@@ -211,13 +222,14 @@ class TouchdownProblem:
     def rotation_specified(self) -> bool:
         return isinstance(self.twist, SpecifiedRotation)
 
-    def equivalent_problem(self, suspended_length: float, tdp_position: float) -> RodProblem:
+    def equivalent_problem(self, suspended_length: float, tdp_position: float,
+                           tdp_lateral_offset: float = 0.0) -> RodProblem:
         """The clamped :class:`~heavyrod.problem.RodProblem` a touchdown solution solves, in units of
-        its own suspended length ``ell``: A0 = 0 at the TDP, B0 = i, A1 = (A1 - (X_T, 0, 0))/ell,
+        its own suspended length ``ell``: A0 = 0 at the TDP, B0 = i, A1 = (A1 - (X_T, 0, Z_T))/ell,
         epsilon_L = epsilon ell^(-3/2), depth D/ell; a rotation condition unchanged (Tw is scale free), a
         torque condition with Tw = Tw_ref ell (same Q)."""
         ell = float(suspended_length)
-        end = (self.A1 - np.array([tdp_position, 0.0, 0.0])) / ell
+        end = (self.A1 - np.array([tdp_position, 0.0, tdp_lateral_offset])) / ell
         twist = self.twist
         if isinstance(twist, SpecifiedTorque):
             twist = SpecifiedTorque(twist.total_twist * ell)
@@ -228,13 +240,20 @@ class TouchdownProblem:
 class TouchdownQuantities:
     """The touchdown outputs shared by the numerical and the asymptotic solution (reference units).
 
-    A solution sets ``touchdown_problem``, ``suspended_length`` (ell), ``tdp_position`` (X_T) and
-    ``C_reference`` (C of Eq. 10 with s from the TDP, in w Lref)."""
+    A solution sets ``touchdown_problem``, ``suspended_length`` (ell), ``tdp_position`` (X_T, along the
+    route), ``tdp_lateral_offset`` (Z_T, across it; 0 with ``lateral = "fixed"``) and ``C_reference``
+    (C of Eq. 10 with s from the TDP, in w Lref)."""
 
     touchdown_problem: TouchdownProblem
     suspended_length: float
     tdp_position: float
+    tdp_lateral_offset: float
     C_reference: np.ndarray
+
+    @property
+    def tdp(self) -> np.ndarray:
+        """The TDP R(0) = (X_T, 0, Z_T)."""
+        return np.array([self.tdp_position, 0.0, self.tdp_lateral_offset])
 
     @property
     def layback(self) -> float:

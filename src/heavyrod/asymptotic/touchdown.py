@@ -265,6 +265,7 @@ class TouchdownAsymptoticSolution(TouchdownQuantities, RodSolution):
         self.touchdown_problem = p
         self.suspended_length = asymptotics.suspended_length
         self.tdp_position = asymptotics.tdp_position
+        self.tdp_lateral_offset = 0.0  # planar: both lateral modes coincide
         self.C_reference = asymptotics.C
         self.C = self.C_reference / self.suspended_length
         Tw = p.twist.phi1 / (2.0 * math.pi) if p.rotation_specified else p.twist.total_twist * self.suspended_length

@@ -10,7 +10,7 @@ read the config schema of ``heavyrod lay case.toml``::
     [vessel]        stern_angle, yaw, lateral_offset, clamp_rotation | clamp_torque,
                     suspended_length, top_clamp_position = [x, y, z],
                     top_tension | horizontal_tension | layback   (touchdown model only)
-    [seabed]        model = "touchdown" | "clamped"
+    [seabed]        model = "touchdown" | "clamped", lateral = "free" | "fixed" (touchdown model)
     [allowables]    tension, bending_strain, min_bend_radius
     [analysis]      method = "auto" | "numeric" | "asymptotic", points, tol, max_nodes
 
@@ -26,6 +26,7 @@ from typing import Any, Mapping
 
 from ..config import load_toml
 from ..errors import InputError
+from ..touchdown import LATERAL_MODES
 from .sections import CableSection, PipeSection, Section
 from .units import si_value
 
@@ -126,13 +127,18 @@ class Vessel:
 
 @dataclass(frozen=True)
 class Seabed:
-    """model : "touchdown" (free lift-off, issue 8) or "clamped" (the paper's model)."""
+    """model : "touchdown" (free lift-off, issue 8) or "clamped" (the paper's model).
+    lateral : the touchdown model's TDP across the route: "free" (frictionless floor: the TDP slides
+        laterally, no moment there) or "fixed" (held on the route by friction); see docs/touchdown.md."""
 
     model: str = DEFAULT_SEABED_MODEL
+    lateral: str = "free"
 
     def __post_init__(self):
         if self.model not in SEABED_MODELS:
             raise InputError("seabed.model", self.model, f"one of {', '.join(map(repr, SEABED_MODELS))}")
+        if self.lateral not in LATERAL_MODES:
+            raise InputError("seabed.lateral", self.lateral, f"one of {', '.join(map(repr, LATERAL_MODES))}")
 
 
 @dataclass(frozen=True)
@@ -379,7 +385,7 @@ def _case_from_mapping(mapping: Mapping[str, Any]) -> LayCase:
     vessel = _build(Vessel, "vessel", raw_vessel, _read("vessel", raw_vessel))
     raw_allow = _table(mapping, "allowables", False)
     allowables = _build(Allowables, "allowables", raw_allow, _read("allowables", raw_allow))
-    seabed = Seabed(**_plain(_table(mapping, "seabed", False), "seabed", {"model": str}))
+    seabed = Seabed(**_plain(_table(mapping, "seabed", False), "seabed", {"model": str, "lateral": str}))
     analysis = AnalysisOptions(**_plain(_table(mapping, "analysis", False), "analysis",
                                         {"method": str, "points": int, "tol": (int, float),
                                          "max_nodes": int}))

@@ -6,7 +6,8 @@ near-catenary suspended length of Eqs. (47)-(49) for the stern angle (``Lref = D
 depend on the unknown suspended length), force scale ``w Lref``; so ``epsilon_reference`` equals the
 clamped model's epsilon.  The vessel clamp sits at the sea surface, ``lateral_offset`` across the route;
 the vessel input (``top_tension`` | ``horizontal_tension`` | ``layback``, at most one) defaults to the
-near-catenary top tension w Lref sqrt(1 + beta^2).  The numerical solution is returned as a
+near-catenary top tension w Lref sqrt(1 + beta^2); ``[seabed] lateral`` ("free" | "fixed") is the
+problem's ``lateral``.  The numerical solution is returned as a
 :class:`~heavyrod.lay.result.LayResult` whose setup is the clamped rod of the suspended length found
 (scales: L = ell Lref), so the common summary and profile apply; arclengths are from the TDP.
 """
@@ -60,7 +61,8 @@ def touchdown_problem(case: LayCase) -> tuple[TouchdownProblem, Scales]:
     try:
         problem = TouchdownProblem(epsilon=epsilon, clamp_height=catenary.a2, theta1=vessel.stern_angle,
                                    psi1=vessel.yaw, lateral_offset=vessel.lateral_offset / ref.length,
-                                   twist=twist, kappa=case.kappa, sigma=case.sigma, **extra)
+                                   twist=twist, kappa=case.kappa, sigma=case.sigma, lateral=case.seabed.lateral,
+                                   **extra)
     except InputError as exc:
         key = {"psi1": "vessel.yaw", "theta1": "vessel.stern_angle"}.get(exc.parameter, f"vessel.{exc.parameter}")
         value = getattr(vessel, key.split(".")[1], exc.value)
@@ -96,7 +98,9 @@ def _extra(case: LayCase, problem: TouchdownProblem, ref: Scales, sol, scales: S
         "vessel_input": name if problem.vessel_input_given else "top_tension (near-catenary default)",
         "vessel_input_value": value * (ref.length if name == "layback" else ref.force),
         "reference_catenary_layback": problem.reference_catenary.layback * ref.length,
+        "seabed_lateral": problem.lateral,
         "tdp_position": sol.tdp_position * ref.length,
+        "tdp_lateral_offset": sol.tdp_lateral_offset * ref.length,
         "tdp_reaction": float(sol.tdp_reaction[1]) * ref.force,
         "tdp_lateral_reaction": float(sol.tdp_reaction[2]) * ref.force,
         "tdp_moment": float(np.linalg.norm(sol.bending_moment(0.0))) * scales.moment,
@@ -120,7 +124,8 @@ def analyse_touchdown(case: LayCase, method: str | None = None, **solver_options
     ``mesh_density``), "asymptotic" (the two-term composite of :mod:`heavyrod.asymptotic.touchdown`,
     planar lays only) or "auto" (numeric; if that fails on a planar lay, the composite, with a note).
     The summary adds the TDP place along the route (``tdp_position`` [m], from the reference catenary's
-    TDP, negative = away from the vessel), the sagbend maximum (``max_sagbend_moment`` [N m], its
+    TDP, negative = away from the vessel) and across it (``tdp_lateral_offset`` [m]; 0 with
+    ``seabed_lateral = "fixed"``), the sagbend maximum (``max_sagbend_moment`` [N m], its
     arclength from the TDP ``max_sagbend_moment_position`` [m], ``max_sagbend_strain``), the vessel
     clamp moment, the point reaction of the sea floor at the TDP [N], the reference length and
     ``epsilon_reference``.
@@ -134,8 +139,8 @@ def analyse_touchdown(case: LayCase, method: str | None = None, **solver_options
         sol, note = solve_asymptotic(problem), "asymptotic touchdown composite requested (error O(eps^2))"
     else:
         sol = solve_touchdown(problem, **solver_options)
-        note = ("numeric touchdown solver (free lift-off, suspended length found), started from the planar "
-                "matched asymptotic composite")
+        note = (f"numeric touchdown solver (free lift-off, suspended length found, TDP laterally "
+                f"{problem.lateral}), started from the planar matched asymptotic composite")
         if method == "auto" and not sol.success and problem.planar:
             note = (f"auto: the numeric touchdown solver did not converge at epsilon = {problem.epsilon:.3g} "
                     f"({sol.status.name}: {sol.message}); the asymptotic touchdown composite (error "
