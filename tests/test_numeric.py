@@ -145,6 +145,21 @@ def test_error_estimate_bounds_the_true_error(tol):
     assert abs(sol.total_twist - ref.total_twist) <= est
 
 
+@pytest.mark.parametrize("eps", [1e-4, 1e-6])
+def test_error_estimate_bounds_the_true_error_at_small_epsilon(eps):
+    """Position to 1e-8 at the smallest epsilon, against a solve at tol 1e-10 (near the round-off
+    limit there)."""
+    p = fig2(eps)
+    sol = solve(p)
+    ref = solve(p, tol=1e-10, initial_guess=sol)
+    assert sol.converged and ref.converged
+    est = sol.diagnostics.error_estimate
+    assert est <= 1e-8
+    s = sample_grid(eps, n=1001, n_layer=400)
+    assert np.max(np.abs(sol.derivative(s) - ref.derivative(s))) <= est
+    assert np.max(np.abs(sol.C - ref.C)) <= est and abs(sol.total_twist - ref.total_twist) <= est
+
+
 def test_tighter_tolerance_changes_tw_and_c_by_less_than_the_estimate(fig2_001):
     fine = solve(fig2(0.01), tol=1e-11)
     est = fig2_001.diagnostics.error_estimate

@@ -1,13 +1,17 @@
 """The full nonlinear boundary-value problem of Eq. (13), solved by Gauss-Legendre collocation.
 
-Public API: :func:`solve` (a :class:`~heavyrod.problem.RodProblem` -> :class:`NumericSolution`) and
-the generic engine :func:`~heavyrod.numeric.collocation.solve_collocation` (scipy.solve_bvp-like).
+Public API: :func:`solve` (a :class:`~heavyrod.problem.RodProblem` -> :class:`NumericSolution`),
+:func:`branch_of`, and the generic engine :func:`~heavyrod.numeric.collocation.solve_collocation`
+(scipy.solve_bvp-like, typed :class:`CollocationResult`).  The first-order system, its state layout and
+the count of states, parameters and boundary conditions: :mod:`heavyrod.numeric.formulation`.
+Modules in the order of the method: formulation, mesh, guess, collocation (with the compiled kernels
+of ``_kernels``), continuation, solver, solution.
 """
 from __future__ import annotations
 
 from .collocation import CollocationResult, solve_collocation
 from .formulation import RodSystem
 from .solution import NumericSolution
-from .solver import solve
+from .solver import branch_of, solve
 
-__all__ = ["solve", "NumericSolution", "RodSystem", "solve_collocation", "CollocationResult"]
+__all__ = ["solve", "branch_of", "NumericSolution", "RodSystem", "solve_collocation", "CollocationResult"]
