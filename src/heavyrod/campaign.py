@@ -379,15 +379,75 @@ def _run_indexed(job: tuple) -> CaseResult:
     return run_case(problem_from_unit(unit), method, index=index, unit=unit, timeout=timeout, **options)
 
 
-def _results(jobs: list[tuple], workers: int) -> Iterator[CaseResult]:
-    """Results of ``jobs`` as they finish: in this process, or in ``workers`` spawned processes."""
-    if workers <= 1:
+def _worker_loop(slot: int, tasks, results) -> None:
+    """Worker process: run the jobs that arrive on ``tasks`` until None, reporting (slot, result)."""
+    while (job := tasks.get()) is not None:
+        results.put((slot, _run_indexed(job)))
+
+
+def _timed_out(job: tuple, seconds: float, why: str) -> CaseResult:
+    index, unit, method, _, _ = job
+    return CaseResult(index=index, unit=tuple(unit), method=method, outcome=Outcome.UNEXPECTED, detail=why,
+                      seconds=seconds, epsilon=problem_from_unit(unit).epsilon, badness=math.inf)
+
+
+def _results(jobs: list[tuple], workers: int, hard_timeout: float | None = None) -> Iterator[CaseResult]:
+    """Results of ``jobs`` as they finish: in this process, or in ``workers`` spawned processes.
+
+    With processes, a case still running after ``hard_timeout`` seconds (compiled code does not see
+    the in-process alarm of :func:`run_case`) has its worker killed and replaced, and is reported as
+    a timeout; a worker that dies is reported the same way.
+    """
+    if workers <= 1 and hard_timeout is None:
         yield from map(_run_indexed, jobs)
         return
     import multiprocessing
+    import queue
 
-    with multiprocessing.get_context("spawn").Pool(workers) as pool:  # one code version per run
-        yield from pool.imap_unordered(_run_indexed, jobs)
+    ctx = multiprocessing.get_context("spawn")
+    results = ctx.Queue()
+    todo = iter(jobs)
+    slots: dict[int, list] = {}  # slot -> [process, task queue, job or None, start time]
+
+    def launch(slot: int) -> None:
+        tasks = ctx.Queue()
+        proc = ctx.Process(target=_worker_loop, args=(slot, tasks, results), daemon=True)
+        proc.start()
+        slots[slot] = [proc, tasks, None, 0.0]
+
+    def feed(slot: int) -> None:
+        job = next(todo, None)
+        slots[slot][2:] = [job, time.perf_counter()]
+        if job is not None:
+            slots[slot][1].put(job)
+
+    try:
+        for slot in range(max(workers, 1)):
+            launch(slot)
+            feed(slot)
+        while any(state[2] is not None for state in slots.values()):
+            try:
+                slot, result = results.get(timeout=1.0)
+            except queue.Empty:
+                for slot, (proc, _, job, start) in list(slots.items()):
+                    elapsed = time.perf_counter() - start
+                    dead = not proc.is_alive()
+                    if job is not None and (dead or (hard_timeout is not None and elapsed > hard_timeout)):
+                        proc.kill()
+                        proc.join()
+                        why = (f"worker died (exit code {proc.exitcode})" if dead else
+                               f"timeout: still running after {elapsed:.0f} s, worker killed")
+                        yield _timed_out(job, elapsed, why)
+                        launch(slot)
+                        feed(slot)
+                continue
+            yield result
+            feed(slot)
+    finally:
+        for proc, tasks, _, _ in slots.values():
+            if proc.is_alive():
+                proc.kill()
+            proc.join()
 
 
 def run_campaign(cases: int, method: str = "numeric", *, seed: int = 0, timeout: float | None = 60.0,
@@ -404,7 +464,7 @@ def run_campaign(cases: int, method: str = "numeric", *, seed: int = 0, timeout:
     log = open(records, "a", encoding="utf-8") if records else contextlib.nullcontext()
     try:
         with log:
-            for result in _results(jobs, workers):
+            for result in _results(jobs, workers, None if timeout is None else 2 * timeout + 30):
                 summary.add(result)
                 if records:
                     log.write(json.dumps(to_jsonable(dataclasses.asdict(result))) + "\n")

@@ -195,19 +195,49 @@ def sample_grid(epsilon: float, n: int = 2001, n_layer: int = 400, layer_width: 
 
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
+_QUADRATURE_TOL = 1e-12      # absolute error per panel, accepted when two halves agree with the whole
+_QUADRATURE_MAX_SPLITS = 16  # bisections of one panel at most
+_QUADRATURE_MAX_PANELS = 20000
+
+
+def _gauss_panels(f, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """8-point Gauss-Legendre integrals of ``f`` over the panels [a_k, b_k]; shape of ``a``."""
+    x = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * _GL_X[None, :]
+    return 0.5 * (b - a) * (f(x.ravel()).reshape(x.shape) @ _GL_W)
+
+
+def _adaptive_panels(f, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Integrals over the panels [a_k, b_k], each bisected until its two halves agree with it to
+    _QUADRATURE_TOL.  Needed for the twist rate of Eq. (B8), which peaks like 1/(1 - (t.j)^2) inside a
+    clamp layer where the tangent passes near the vertical: fixed panels miss such a peak by ~1e-5."""
+    total = np.zeros(a.size)
+    owner = np.arange(a.size)
+    whole = _gauss_panels(f, a, b)
+    for _ in range(_QUADRATURE_MAX_SPLITS):
+        mid = 0.5 * (a + b)
+        left, right = _gauss_panels(f, a, mid), _gauss_panels(f, mid, b)
+        halves = left + right
+        done = ~(np.abs(halves - whole) > _QUADRATURE_TOL)  # NaN counts as done: nothing to refine
+        np.add.at(total, owner[done], halves[done])
+        if done.all() or 2 * np.count_nonzero(~done) > _QUADRATURE_MAX_PANELS:
+            np.add.at(total, owner[~done], halves[~done])
+            return total
+        keep = ~done
+        a, b, owner = (np.concatenate([a[keep], mid[keep]]), np.concatenate([mid[keep], b[keep]]),
+                       np.concatenate([owner[keep], owner[keep]]))
+        whole = np.concatenate([left[keep], right[keep]])
+    np.add.at(total, owner, whole)
+    return total
 
 
 def layer_quadrature(f, epsilon: float, upper=1.0) -> np.ndarray:
     """Integral of ``f`` from 0 to each value of ``upper``, with composite 8-point Gauss-Legendre panels
-    graded into both clamp layers.  ``f`` maps an array of s (shape (m,)) to values of shape (m,).
-    Returns shape of ``upper``."""
+    graded into both clamp layers and bisected adaptively where ``f`` is sharply peaked.  ``f`` maps an
+    array of s (shape (m,)) to values of shape (m,).  Returns shape of ``upper``."""
     upper = np.asarray(upper, float)
     edges = sample_grid(epsilon, n=257, n_layer=80, layer_width=80.0)
     edges = np.unique(np.concatenate([edges, upper.ravel()]))
-    a, b = edges[:-1], edges[1:]
-    x = 0.5 * (a + b)[:, None] + 0.5 * (b - a)[:, None] * _GL_X[None, :]
-    vals = f(x.ravel()).reshape(x.shape)
-    panel = (0.5 * (b - a) * (vals @ _GL_W))
+    panel = _adaptive_panels(f, edges[:-1], edges[1:])
     cumulative = np.concatenate([[0.0], np.cumsum(panel)])
     return cumulative[np.searchsorted(edges, upper)]
 
