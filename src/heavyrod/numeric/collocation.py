@@ -156,8 +156,9 @@ class CollocationResult:
     sol : the :class:`CollocationPolynomial` (on the finest mesh solved), ``sol(x, nu)``.
     x : that mesh, shape (N+1,); ``y``: the solution there, shape (n, N+1).
     p : the parameters, shape (k,) (empty if there are none).
-    error_estimate : max over the mesh of the estimated error (scaled by 1 + |y|), from the solve on
-        the halved mesh; also covers ``p``.  ``inf`` when no estimate was obtained.
+    error_estimate : max over the mesh of the estimated error of the controlled components (scaled by
+        1 + |y|), from the solve on the halved mesh; also covers ``p``.  ``inf`` when no estimate was
+        obtained.
     iterations : Newton iterations in total (all meshes).
     refinements : number of meshes solved.
     note : what happened, human readable.
@@ -505,12 +506,14 @@ def _state_from_function(guess, x, tab, n) -> tuple[np.ndarray, np.ndarray]:
     return y, Y
 
 
-def _interval_errors(coarse: CollocationPolynomial, x_fine, z_fine: _State, tab):
+def _interval_errors(coarse: CollocationPolynomial, x_fine, z_fine: _State, tab, components):
     """Estimated error of the coarse solution per coarse interval, shape (N,): max over the fine Gauss
-    points in it (two fine intervals per coarse one) of |u_coarse - u_fine| / (1 + |u_fine|)."""
+    points in it (two fine intervals per coarse one) and over ``components`` of
+    |u_coarse - u_fine| / (1 + |u_fine|)."""
     xs, _ = _stage_points(x_fine, tab)
-    u_c = coarse(xs.ravel()).T.reshape(z_fine.Y.shape)
-    e = np.max(np.abs(u_c - z_fine.Y) / (1.0 + np.abs(z_fine.Y)), axis=(1, 2))   # per fine interval
+    Y = z_fine.Y[:, :, components]
+    u_c = coarse(xs.ravel(), 0, components).T.reshape(Y.shape)
+    e = np.max(np.abs(u_c - Y) / (1.0 + np.abs(Y)), axis=(1, 2))                # per fine interval
     return np.maximum(e[0::2], e[1::2])
 
 
@@ -548,7 +551,8 @@ def refine_mesh(x, err, tol, order, safety: float = 0.2, max_split: int = 8):
 # -- the public entry point -----------------------------------------------------------------------
 def solve_collocation(fun, bc, x, y, p=None, *, fun_jac=None, bc_jac=None, tol: float = 1e-8,
                       max_nodes: int = 20000, stages: int = 6, max_iterations: int = 30,
-                      max_refinements: int = 12, newton_tol: float | None = None) -> CollocationResult:
+                      max_refinements: int = 12, newton_tol: float | None = None,
+                      error_components=slice(None)) -> CollocationResult:
     """Solve a two-point BVP by Gauss-Legendre collocation with error control (see the module docstring).
 
     Parameters
@@ -568,6 +572,8 @@ def solve_collocation(fun, bc, x, y, p=None, *, fun_jac=None, bc_jac=None, tol: 
     stages : Gauss points per interval (order 2 stages at mesh points, stages + 1 in between).
     max_iterations : Newton iterations per mesh.
     max_refinements : number of mesh adaptations before giving up (Status.MAX_NODES).
+    error_components : the components of y (index, slice or index array) whose error is estimated and
+        controlled (default all); the parameters always are.
     newton_tol : Newton on the halved mesh (whose solution is returned) stops when the scaled correction
         is below this (default tol / 100).  On the coarse mesh tol / 10 suffices: its Newton error only
         enlarges the error estimate, which compares it with the halved-mesh solution.
@@ -617,7 +623,7 @@ def solve_collocation(fun, bc, x, y, p=None, *, fun_jac=None, bc_jac=None, tol: 
             return _failure(out2.status, best, x, n, p, iterations, refinement,
                             f"Newton failed on the halved mesh of {x2.size} nodes")
         fine = CollocationPolynomial(x2, out2.z.y.T, out2.F, tab)
-        err = _interval_errors(coarse, x2, out2.z, tab)
+        err = _interval_errors(coarse, x2, out2.z, tab, error_components)
         err_p = float(np.max(np.abs(out.z.p - out2.z.p) / (1.0 + np.abs(out2.z.p)), initial=0.0))
         estimate = max(float(err.max()), err_p)
         best = CollocationResult(Status.SUCCESS, fine, x2, out2.z.y.T, out2.z.p, estimate, iterations,

@@ -93,6 +93,12 @@ class RodSystem:
     def n_parameters(self) -> int:
         return 4 if self.rotation else 3
 
+    @property
+    def controlled(self) -> list[int]:
+        """State components whose error the solver controls: R (and phi); with C and Tw (parameters)
+        these are the accuracy contract (position, C, Tw)."""
+        return [0, 1, 2, 9] if self.rotation else [0, 1, 2]
+
     def unpack(self, p):
         """(C shape (3,), Tw) from the parameter vector."""
         p = np.asarray(p, float)

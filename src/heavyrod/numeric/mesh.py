@@ -17,14 +17,15 @@ def layer_widths(epsilon: float, C) -> tuple[float, float]:
     return epsilon / np.sqrt(T0), epsilon / np.sqrt(T1)
 
 
-def graded_mesh(epsilon: float, C, *, tol: float = 1e-8, order: int = 7, outer_step: float = 0.05,
-                layer_step: float = 0.25, inner_growth: float = 0.12, outer_growth: float = 0.25) -> np.ndarray:
+def graded_mesh(epsilon: float, C, *, tol: float = 1e-8, order: int = 7, outer_step: float = 0.1,
+                layer_step: float = 0.25, inner_growth: float = 0.12, outer_growth: float = 0.4) -> np.ndarray:
     """Mesh on [0, 1] graded into both clamp layers.  Shape (m,).
 
     From each clamp the step starts at ``layer_step`` layer widths, grows by the factor
     1 + ``inner_growth`` per interval up to one layer width (where the layer solution has structure),
     then by 1 + ``outer_growth`` up to ``outer_step``.  The defaults suit 6-stage collocation
-    (``order`` = 7 between mesh points) at ``tol`` = 1e-8; steps scale as (tol/1e-8)^(1/order).
+    (``order`` = 7 between mesh points) at ``tol`` = 1e-8 on the position (the meshes the error
+    control converges to); steps scale as (tol/1e-8)^(1/order), up to ``outer_step``.
     """
     scale = min((tol / 1e-8) ** (1.0 / order), 4.0)
     l0, l1 = layer_widths(epsilon, C)

@@ -40,8 +40,9 @@ def solve(problem: RodProblem, *, tol: float = 1e-8, max_nodes: int = 20000,
 
     Parameters
     ----------
-    tol : target for the estimated error of the state (R, R', eps R'') and of C, Tw (absolute, scaled
-        by 1 + |value|).
+    tol : target for the estimated error of the position R (and the Euler angle phi) and of C, Tw
+        (absolute, scaled by 1 + |value|): the accuracy contract.  R' and eps R'' come out about one
+        order less accurate (|R'| - 1 is of that size).
     max_nodes : mesh-node budget; exceeded -> Status.MAX_NODES.
     initial_guess : None (the asymptotic composite if available and successful, else continuation),
         any :class:`~heavyrod.solution.RodSolution` (e.g. a solution at a nearby epsilon or geometry),
@@ -116,7 +117,7 @@ def _collocate(problem: RodProblem, guess: Guess, *, tol, max_nodes, stages, max
     x = graded_mesh(problem.epsilon, guess.p[:3], tol=tol, order=stages + 1)
     return solve_collocation(system.fun, system.bc, x, guess.state, guess.p, fun_jac=system.fun_jac,
                              bc_jac=system.bc_jac, tol=tol, max_nodes=max_nodes, stages=stages,
-                             max_iterations=max_iterations)
+                             max_iterations=max_iterations, error_components=system.controlled)
 
 
 def _collocate_twist_safe(problem: RodProblem, guess: Guess, notes: list[str], **options):
