@@ -28,13 +28,39 @@ from heavyrod.campaign import CHECK_TOLERANCES, Outcome, assess, problem_from_un
 
 import strategies as hs
 
+
 def _solves(n: int) -> settings:
     return settings(max_examples=n, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+
+
 TIMEOUT = 120.0
 
 # Regression cases (unit-cube coordinates of heavyrod.campaign.problem_from_unit) found by campaigns.
-# Each must stay acceptable.
-REGRESSION_UNITS: list[tuple[float, ...]] = []
+# Fixed: correct numerical solutions whose tangent passes near the vertical failed the twist check,
+# because solution.layer_quadrature missed the peak of the Eq. (B8) twist rate (now adaptive).
+REGRESSION_UNITS = [
+    (0.198202044408185, 0.35129666943737936, 0.16569354012449022, 0.5741042041228148, 0.3768382806343239, 0.03942476007075291, 0.2161204928134729, 0.47841272693509507, 0.2780280759290419, 0.8823342649864353),  # seed 0 case 204: twist check 4.84e-06
+    (0.43654256389829416, 0.4683085824444756, 0.804778630788354, 0.01964685708910452, 0.40205290858267984, 0.7884714507211822, 0.4185648154079935, 0.13458836427361176, 0.44152416479120704, 0.40714318930626414),  # seed 0 case 892: twist check 2.17e-06
+    (0.30967624498565804, 0.819223201871711, 0.9962075477432167, 0.020165397458509426, 0.9379958472576909, 0.11651195570424211, 0.8105427942647057, 0.13619787906724767, 0.45653579073203965, 0.652695665081837),  # seed 0 case 1083: twist check 9.66e-06
+]
+
+# Campaign finds, open: the asymptotic error exceeds its own documented estimate (all near-taut chords,
+# |A1| ~ 0.85-0.95, epsilon < 1e-3) -- asymptotic owner (AsymptoticSolution.error_estimate).
+ASYMPTOTIC_BEYOND_ESTIMATE = [
+    (0.262653293247186, 0.9575428052052337, 0.8698347088625741, 0.9893639680786785, 0.7145977854991591, 0.28840011676414, 0.8123573363475853, 0.2875404893716744, 0.4227182655651117, 0.6903876833570498),  # seed 1 case 1156: ratio 1.22
+    (0.056595784926923076, 0.9967036011162894, 0.11388656093333638, 0.5483121615734696, 0.6150257599783899, 0.02147598953589014, 0.12324709763793129, 0.8647936178407177, 0.2738173886876708, 0.8064036753276993),  # seed 1 case 1353: ratio 1.9
+    (0.2752853085529915, 0.9788413917761255, 0.7868667985641811, 0.9456370048617437, 0.10502547806695706, 0.7104745108326459, 0.1085363110552503, 0.6329654858493176, 0.9477587301830572, 0.9586175580201902),  # seed 1 case 1579: ratio 1.15
+    (0.024878600248527394, 0.8629227857754285, 0.3236956165102126, 0.8301728660584726, 0.1792449329443775, 0.3506453763103845, 0.6665614084999033, 0.47711764539666146, 0.8477209985952407, 0.6793019021768341),  # seed 1 case 1761: ratio 4.03
+    (0.20418582545572062, 0.8574324251564873, 0.47196194275459236, 0.5987961808924023, 0.16514251339552855, 0.14070606297065458, 0.05315448953986257, 0.9556849551739265, 0.8951189823377163, 0.5674153556958573),  # seed 1 case 2334: ratio 1.17
+]
+
+# Campaign finds, open: the numerical solve runs for minutes (> 500 s seen; stuck in the compiled
+# condensation of collocation._newton_correction, so even an alarm cannot stop it) -- numeric owner.
+NUMERIC_HANGS = [
+    (0.788964603633749, 0.04622988832262431, 0.4433846978772965, 0.5970286863272084, 0.7463033642250679, 0.36058748047425115, 0.8062424921759223, 0.12144349498092544, 0.32591718458453733, 0.06568250048405877),  # seed 0 case 687, epsilon 0.0402
+    (0.2555022104729028, 0.969222082248947, 0.8853754894048923, 0.8232087703012142, 0.19398616134102276, 0.11951152601632642, 0.623269546171531, 0.20708136104516683, 0.6256544070633765, 0.1286094528026389),  # seed 0 case 700, epsilon 0.000697
+    (0.9600296219530348, 0.6739133770432839, 0.5669531270327358, 0.9612113837460762, 0.23629035835161283, 0.43501964109177094, 0.5583126611575921, 0.3192718797913453, 0.2745262536106494, 0.3331865099698934),  # seed 0 case 952, epsilon 0.148
+]
 
 
 def _acceptable(result):
@@ -56,10 +82,32 @@ def test_asymptotic_agrees_within_its_estimate_or_warns(u):
     _acceptable(run_case(problem_from_unit(u), "asymptotic", unit=u, timeout=TIMEOUT))
 
 
-@pytest.mark.parametrize("u", REGRESSION_UNITS or [pytest.param(None, marks=pytest.mark.skip("none yet"))])
-@pytest.mark.parametrize("method", ["numeric", "asymptotic"])
-def test_campaign_regressions(u, method):
-    _acceptable(run_case(problem_from_unit(u), method, unit=u, timeout=TIMEOUT))
+@pytest.mark.parametrize("u", REGRESSION_UNITS)
+def test_campaign_regressions(u):
+    result = run_case(problem_from_unit(u), "numeric", unit=u, timeout=TIMEOUT)
+    _acceptable(result)
+    assert result.outcome is Outcome.CONVERGED, result.detail
+
+
+@pytest.mark.xfail(strict=True, reason="asymptotic: max|R_num - R_asy| exceeds diagnostics.error_estimate "
+                                        "(by 1.15x - 4x) for near-taut chords; the estimate is documented as an upper bound")
+@pytest.mark.parametrize("u", ASYMPTOTIC_BEYOND_ESTIMATE)
+def test_asymptotic_error_within_estimate_regressions(u):
+    _acceptable(run_case(problem_from_unit(u), "asymptotic", unit=u, timeout=TIMEOUT))
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="numeric: solve runs for minutes on these problems (timeouts in the campaign)")
+@pytest.mark.parametrize("u", NUMERIC_HANGS)
+def test_numeric_finishes_within_a_minute_regressions(u):
+    import subprocess
+    import sys
+
+    code = f"import heavyrod; from heavyrod.campaign import problem_from_unit; heavyrod.solve(problem_from_unit({u!r}))"
+    try:
+        subprocess.run([sys.executable, "-c", code], timeout=60, check=True, capture_output=True)
+    except subprocess.TimeoutExpired:
+        pytest.fail("the numerical solve ran for more than 60 s")
 
 
 @pytest.mark.parametrize("options", [{"max_nodes": 10}, {"max_iterations": 1, "initial_guess": "continuation"}])
