@@ -22,16 +22,21 @@ BASE = {"problem": {"epsilon": 0.05, "kappa": 0.75, "end": [0.42176, 0.84352, 0.
         "solver": {"method": "numeric"}}
 AXES = {"problem.epsilon": [0.03, 0.05], "problem.theta1_deg": [74.0, 76.0, 78.0, 80.0, 82.0, 84.0]}
 TIMING = ("point_seconds", "solve_seconds")
+# a-posteriori error measures of a converged solution (tol 1e-8): themselves round-off-sized numbers
+ERROR_MEASURES = ("error_estimate", "max_residual", "bc_residual", "unit_tangent_error", "twist_residual")
 
 
 def assert_same_results(a: xr.Dataset, b: xr.Dataset, rtol: float = 1e-10) -> None:
-    """Same variables, same labels, numbers equal to round-off (processes may differ in BLAS threads)."""
+    """Same variables, same labels, numbers equal to round-off (processes may differ in BLAS threads),
+    error measures to 1e-9 absolute."""
     assert set(a.data_vars) == set(b.data_vars)
     for name in a.variables:
         if name in TIMING:
             continue
         x, y = a[name].values, b[name].values
-        if np.issubdtype(x.dtype, np.floating):
+        if name in ERROR_MEASURES:
+            assert_allclose(x, y, rtol=0, atol=1e-9, equal_nan=True, err_msg=name)
+        elif np.issubdtype(x.dtype, np.floating):
             assert_allclose(x, y, rtol=rtol, atol=1e-12, equal_nan=True, err_msg=name)
         else:
             assert (x == y).all(), name
