@@ -295,3 +295,99 @@ def test_a_case_file_cannot_run_code(tmp_path, no_solver):
     out.mkdir()
     _run_bad(["solve", tmp_path / "case.toml", "--json", out / "d.json"], out, "problem.epsilon")
     assert not marker.exists()
+
+
+# -- heavyrod sweep: sweep files ----------------------------------------------------------------------
+SWEEP_BASE = {"sweep": {"description": "fuzz", "base": str(ROOT / "examples" / "lay" / "pipe_jlay_12in_1500m.toml")},
+              "axes": {"environment.water_depth": ["1000 m", "1500 m"],
+                       "vessel.stern_angle": {"start": 74, "stop": 86, "num": 2, "unit": "deg"}}}
+_FEW = hs.toml_junk_moderate.filter(lambda v: not (isinstance(v, int) and v > 20))  # no 1e6-point sweeps
+_AXIS_JUNK = st.one_of(
+    hs.toml_junk_moderate,
+    st.fixed_dictionaries({"start": hs.toml_junk_moderate, "stop": st.just(86), "num": st.just(2), "unit": st.just("deg")}),
+    st.fixed_dictionaries({"start": st.just(74), "stop": st.just(86), "num": _FEW}),
+    st.fixed_dictionaries({"start": st.just(74), "stop": st.just(86), "num": st.just(2), "unit": hs.toml_junk_moderate}),
+    st.fixed_dictionaries({"start": st.just(74), "stop": st.just(86), "step": _FEW.filter(
+        lambda v: not isinstance(v, (int, float)) or isinstance(v, bool) or v == 0 or abs(v) > 0.1)}),
+    st.sampled_from([[], ["80 deg", "80 deg"], ["80 deg", "1 m"], ["80 kg"], {"start": 74}, {"num": 3},
+                     {"start": 74, "stop": 86, "num": 3, "step": 1}, {"start": 74, "stop": 74, "num": 3},
+                     {"start": 0, "stop": 1, "num": 3, "spacing": "log"}, {"start": 74, "stop": 86, "step": -1}]),
+)
+_SWEEP_KEYS = st.sampled_from(["vessel.stern_angle", "environment.water_depth", "vessel.no_such_key", "nosuchtable.x",
+                               "pipe.outer_diameter", "vessel", "vessel.stern_angle.deg", "pipe.poisson_ratio"])
+
+
+@FUZZ
+@given(key=_SWEEP_KEYS, axis=_AXIS_JUNK, extra=st.sampled_from([None, ("sweep", "bogus"), ("sweep", "invalid_points"),
+                                                               ("sweep", "chunk_size"), ("", "nosuchtable")]),
+       extra_value=_FEW)
+def test_sweep_bad_axes_are_exit_2_before_any_work(key, axis, extra, extra_value, no_solver, tmp_path_factory):
+    mapping = copy.deepcopy(SWEEP_BASE)
+    mapping["axes"] = {k: v for k, v in mapping["axes"].items() if k != key} | {key: axis}
+    if extra is not None:
+        table, name = extra
+        if table:
+            mapping[table][name] = extra_value
+        else:
+            mapping[name] = extra_value
+    folder = tmp_path_factory.mktemp("sweep")
+    (folder / "sweep.toml").write_text(hs.toml_document(mapping), encoding="utf-8")
+    out = tmp_path_factory.mktemp("out")
+    result, reached = _invoke(["sweep", folder / "sweep.toml", "--out", out / "r.nc"])
+    if reached:
+        return
+    line = hs.cli_error_line(result)
+    parameter = line.removeprefix("heavyrod: error: ").split(" = ")[0]
+    assert parameter.split(".")[0].split("[")[0] in ("axes", "sweep", "cases", "base", "nosuchtable", "sweep file",
+                                                     str(folder / "sweep.toml")) or parameter.startswith(
+        tuple(LAY_TABLES)), line
+    _assert_nothing_written(out)
+
+
+@FUZZ
+@given(content=hs.raw_files)
+def test_sweep_malformed_files_are_exit_2(content, no_solver, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("raw")
+    (folder / "sweep.toml").write_bytes(content)
+    out = tmp_path_factory.mktemp("out")
+    result, reached = _invoke(["sweep", folder / "sweep.toml", "--out", out / "r.nc"])
+    assert not reached
+    hs.cli_error_line(result)
+    _assert_nothing_written(out)
+
+
+def _memory_limited(args, tmp_path, limit_bytes=2 * 1024**3, timeout=90):
+    """Run the CLI in a subprocess with an address-space limit, so a runaway allocation fails fast."""
+    import resource
+    import subprocess
+    import sys
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (limit_bytes, limit_bytes))
+
+    command = [sys.executable, "-c", "from heavyrod.cli import main; main()", *map(str, args)]
+    return subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=timeout, preexec_fn=limit)
+
+
+@pytest.mark.parametrize("axis", [{"start": 72, "stop": 86, "num": 1_000_000_000, "unit": "deg"},
+                                  {"start": 72, "stop": 86, "step": 1e-12, "unit": "deg"}], ids=["num", "step"])
+def test_sweep_huge_ranges_are_exit_2(axis, tmp_path):
+    """Regression (fixed in sweep/spec.py by its owner): num = 1e9 used to allocate ~8 GB before the
+    1e6-point limit was checked, and a step of 1e-12 raised MemoryError with a traceback."""
+    mapping = copy.deepcopy(SWEEP_BASE)
+    mapping["axes"] = {"vessel.stern_angle": axis}
+    (tmp_path / "sweep.toml").write_text(hs.toml_document(mapping))
+    proc = _memory_limited(["sweep", "sweep.toml", "--out", "r.nc"], tmp_path)
+    assert proc.returncode == 2 and len(proc.stderr.splitlines()) == 1 and "axes" in proc.stderr, proc.stderr[-500:]
+
+
+@pytest.mark.xfail(strict=True, reason="sweep/spec.py:397 `kind not in KINDS` (a dict): an unhashable sweep.kind "
+                                        "(a TOML array or table) raises TypeError, a traceback at the CLI")
+@pytest.mark.parametrize("kind", [[1], {"a": 1}], ids=["array", "table"])
+def test_sweep_unhashable_kind_is_exit_2(kind, no_solver, tmp_path):
+    mapping = copy.deepcopy(SWEEP_BASE)
+    mapping["sweep"]["kind"] = kind
+    (tmp_path / "sweep.toml").write_text(hs.toml_document(mapping))
+    out = tmp_path / "out"
+    out.mkdir()
+    _run_bad(["sweep", tmp_path / "sweep.toml", "--out", out / "r.nc"], out, "sweep.kind")
