@@ -37,6 +37,7 @@ import itertools
 import json
 import math
 import os
+import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Iterator, Mapping
@@ -197,17 +198,20 @@ def _units():
     return UNITS
 
 
+_QUANTITY = re.compile(r"^\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*?)\s*$")
+
+
 def _parse_quantity(text: str):
-    """A string "<number> <unit>" as a pint Quantity, or None if it is not one (a label)."""
-    head, _, unit_text = text.strip().partition(" ")
-    try:
-        magnitude = float(head)
-    except ValueError:
+    """A string "<number> <unit>" as a pint Quantity, or None if it is not one (a label).  Only the
+    unit part goes to pint's unit parser: nothing is evaluated."""
+    match = _QUANTITY.match(text)
+    if match is None:
         return None
+    magnitude, unit_text = float(match.group(1)), match.group(2)
     if not math.isfinite(magnitude):
         return None
     try:
-        unit = _units().parse_units(unit_text.strip()) if unit_text.strip() else _units().dimensionless
+        unit = _units().parse_units(unit_text) if unit_text else _units().dimensionless
     except Exception:  # pint raises a zoo of parser errors; an unknown unit makes this a label
         return None
     return _units().Quantity(magnitude, unit)
