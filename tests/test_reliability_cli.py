@@ -391,3 +391,22 @@ def test_sweep_unhashable_kind_is_exit_2(kind, no_solver, tmp_path):
     out = tmp_path / "out"
     out.mkdir()
     _run_bad(["sweep", tmp_path / "sweep.toml", "--out", out / "r.nc"], out, "sweep.kind")
+
+
+def test_atomic_writes_leave_special_files_in_place(tmp_path):
+    """Regression (fixed in io.py): ``--json /dev/stdout`` or a FIFO was replaced by a regular file by
+    the temp-file-and-rename write (as root, ``--json /dev/full`` replaced the device node)."""
+    import os
+    import stat
+    import threading
+
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    received = []
+    reader = threading.Thread(target=lambda: received.append(fifo.read_text()))
+    reader.start()
+    heavyrod.io.write_json(fifo, {"converged": True})
+    reader.join(timeout=10)
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+    assert received and '"converged": true' in received[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe"]

@@ -44,8 +44,15 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> None:
 
 
 def write_bytes_atomic(path: str | os.PathLike, data: bytes) -> None:
-    """Write ``data`` (e.g. a PNG) to the file ``path`` via a temporary file and an atomic rename."""
+    """Write ``data`` (e.g. a PNG) to the file ``path`` via a temporary file and an atomic rename.
+
+    An existing path that is not a regular file or a directory (``/dev/stdout``, ``/dev/null``, a
+    FIFO) is written to directly: renaming onto it would replace the device node with a file."""
     path = Path(path)
+    if path.exists() and not path.is_file() and not path.is_dir():
+        with open(path, "wb") as fh:
+            fh.write(data)
+        return
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
