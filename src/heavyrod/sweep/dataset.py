@@ -24,7 +24,6 @@ from .store import PointRecord
 __all__ = ["build_dataset", "write_netcdf", "write_csv", "MISSING"]
 
 MISSING = "MISSING"
-_RECORD_VARIABLES = ("status", "message", "converged", "point_seconds")
 
 
 def _column(values: list, mask: np.ndarray):

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
+from ..errors import InputError
 from .dataset import build_dataset, write_csv, write_netcdf
 from .engine import ComputeStats, compute
 from .spec import SweepSpec
@@ -50,7 +51,7 @@ def run_sweep(spec: SweepSpec, out: str | os.PathLike | None, *, store: str | os
     """
     if store is None:
         if out is None:
-            raise ValueError("run_sweep needs out or store")
+            raise InputError("out", out, "a result path, or a store directory (store=...)")
         store = default_store_path(out)
     store = PointStore(Path(store))
     keys = {p.key for p in spec.points()}
