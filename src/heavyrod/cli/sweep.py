@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import sys
+from collections import Counter
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -93,6 +94,9 @@ def sweep_command(
     missing = int((ds["status"] == MISSING).sum())
     _say(f"wrote {out}: {outcome.total} points, {outcome.total - outcome.failed} converged, "
          f"{outcome.failed} not (see status/message); computed {outcome.stats.computed}, reused {outcome.reused}")
+    if outcome.failed:
+        counts = Counter(str(v) for v, ok in zip(ds["status"].values.ravel(), ds["converged"].values.ravel()) if not ok)
+        _say("not converged: " + ", ".join(f"{n} {status}" for status, n in counts.most_common()))
     if plot_path is not None:
         _plot(ds, var, plot_path)
     if missing:
