@@ -132,3 +132,19 @@ def test_killed_sweep_resumes_with_the_same_command(serial, tmp_path):
     assert f"computed {spec.size - len(kept)}, reused {len(kept)}" in rerun.stderr, (len(kept), rerun.stderr)
     assert all(store.path(key).stat().st_mtime_ns == t for key, t in kept.items())   # not recomputed
     assert_same_results(xr.load_dataset(out, engine="h5netcdf"), serial)
+
+
+@pytest.mark.slow
+def test_cli_workers_prints_the_dashboard_and_matches_serial(serial, tmp_path):
+    sweep = tmp_path / "sweep.toml"
+    rows = "\n".join(f'"{k}" = {v}' for k, v in AXES.items())
+    problem = "\n".join(f"{k} = {v!r}" for k, v in BASE["problem"].items())
+    sweep.write_text(f'[base.problem]\n{problem}\n[base.solver]\nmethod = "numeric"\n[axes]\n{rows}\n')
+    out = tmp_path / "r.nc"
+    command = [sys.executable, "-c", "from heavyrod.cli import main; main()", "sweep", str(sweep), "--out", str(out),
+               "--workers", "2", "--csv", str(tmp_path / "r.csv")]
+    run = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert "dashboard http://127.0.0.1:" in run.stderr
+    assert_same_results(xr.load_dataset(out, engine="h5netcdf"), serial)
+    assert len((tmp_path / "r.csv").read_text().splitlines()) == 1 + len(serial["status"].values.ravel())
