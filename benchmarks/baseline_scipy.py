@@ -9,9 +9,12 @@ becomes::
     R'   = t                                                        rows 0-2
     t'   = w / epsilon                                              rows 3-5
     w'   = (Te t - s j + C + epsilon tau t x w - t |w|^2) / epsilon   rows 6-8
-    phi' = 2 pi Tw - t_y / (1 - t_y^2) ((t x w / epsilon) . j)        row 9   (Eq. B8)
+    phi' = 2 pi Tw - t_y / (t_x^2 + t_z^2) ((t x w / epsilon) . j)    row 9   (Eq. B8)
 
-with ``Te = s t_y - C.t`` (the effective tension of Eq. 12) and ``tau = 2 pi kappa Tw``.  The state
+with ``Te = s t_y - C.t`` (the effective tension of Eq. 12) and ``tau = 2 pi kappa Tw``.  In Eq. (B8)
+``1 - t_y^2`` is written ``t_x^2 + t_z^2`` (equal on |t| = 1): positive also for Newton iterates with
+|t| != 1, where ``1 - t_y^2`` can vanish and make solve_bvp's residual NaN (it then adds two nodes per
+iteration until max_nodes).  The state
 is ``y = (R, t, w, phi)`` and the unknown parameters are ``p = (C, Tw)``.  Dotting the w-equation with
 t shows that ``g = |t|^2 - 1`` and ``h = t.w`` obey a homogeneous linear system (``g' = 2h/epsilon``,
 ``h' = (Te - |w|^2) g / epsilon``), so the constraints |R'| = 1 and R'.R'' = 0 hold exactly once
@@ -71,7 +74,7 @@ def rhs(s, y, p, epsilon: float, kappa: float) -> np.ndarray:
     txw = np.cross(t, w, axis=0)
     F = Te * t + C[:, None] + epsilon * TWO_PI * kappa * Tw * txw - t * np.sum(w * w, axis=0)
     F[1] -= s
-    dphi = TWO_PI * Tw - t[1] / (1.0 - t[1] ** 2) * txw[1] / epsilon
+    dphi = TWO_PI * Tw - t[1] / (t[0] ** 2 + t[2] ** 2) * txw[1] / epsilon
     return np.vstack([t, w / epsilon, F / epsilon, dphi])
 
 
@@ -112,13 +115,12 @@ def rhs_jacobian(s, y, p, epsilon: float, kappa: float) -> tuple[np.ndarray, np.
     dF_dw = epsilon * tau * _skew(t) - 2.0 * t[:, None, :] * w[None, :, :]
     df_dy[6:9, 3:6] = dF_dt / epsilon
     df_dy[6:9, 6:9] = dF_dw / epsilon
-    ty = t[1]
-    g = ty / (1.0 - ty**2)
-    dg = (1.0 + ty**2) / (1.0 - ty**2) ** 2
-    # phi' = 2 pi Tw - g(t_y) (t_z w_x - t_x w_z) / eps
-    df_dy[9, 3] = g * w[2] / epsilon
-    df_dy[9, 4] = -dg * txw[1] / epsilon
-    df_dy[9, 5] = -g * w[0] / epsilon
+    # phi' = 2 pi Tw - g (t_z w_x - t_x w_z) / eps with g = t_y / (t_x^2 + t_z^2)
+    den = t[0] ** 2 + t[2] ** 2
+    g = t[1] / den
+    df_dy[9, 3] = (g * w[2] + 2.0 * t[0] * g / den * txw[1]) / epsilon
+    df_dy[9, 4] = -txw[1] / den / epsilon
+    df_dy[9, 5] = (-g * w[0] + 2.0 * t[2] * g / den * txw[1]) / epsilon
     df_dy[9, 6] = -g * t[2] / epsilon
     df_dy[9, 8] = g * t[0] / epsilon
 
@@ -195,7 +197,8 @@ def graded_mesh(epsilon: float, n_uniform: int = 41, n_layer: int = 30, width: f
     """An initial mesh: ``n_uniform`` uniform nodes plus ``n_layer`` nodes graded geometrically into
     each clamp layer (from 0.01 epsilon to ``width`` epsilon).  Shape (m,), sorted, unique."""
     depth = np.geomspace(0.01 * epsilon, min(width * epsilon, 0.4), n_layer)
-    return np.unique(np.concatenate([np.linspace(0.0, 1.0, n_uniform), depth, 1.0 - depth]))
+    # rounding merges near-duplicate nodes (a zero-width interval makes solve_bvp's residuals NaN)
+    return np.unique(np.round(np.concatenate([np.linspace(0.0, 1.0, n_uniform), depth, 1.0 - depth]), 12))
 
 
 def _require_rotation(problem: RodProblem):
