@@ -246,6 +246,13 @@ def test_forced_failures_report_a_status(options):
     assert sol.message and sol.diagnostics.notes
 
 
+def test_failed_solve_without_a_shape_raises_a_typed_error_on_evaluation():
+    sol = solve(fig2(0.01), max_nodes=10)
+    assert sol.status is Status.MAX_NODES
+    with pytest.raises(ConvergenceError):
+        sol.derivative(0.5)
+
+
 def test_throw_raises_convergence_error():
     with pytest.raises(ConvergenceError) as info:
         solve(fig2(0.01), max_nodes=10, throw=True)

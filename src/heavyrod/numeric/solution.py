@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import ConvergenceError
 from ..problem import RodProblem
 from ..solution import Diagnostics, RodSolution, Status
 from .collocation import CollocationResult
@@ -39,16 +40,18 @@ class NumericSolution(RodSolution):
 
     def state(self, s, nu: int = 0) -> np.ndarray:
         """The first-order state (R, t, w[, phi]) or its derivative, shape (n, m)."""
-        if self.result.sol is None:
-            raise ValueError("this failed solve produced no solution to evaluate; see status")
+        self._require_shape()
         return self.result.sol(s, nu)
 
     def derivative(self, s, nu: int = 0) -> np.ndarray:
         scalar = np.ndim(s) == 0
-        if self.result.sol is None:
-            raise ValueError("this failed solve produced no solution to evaluate; see status")
+        self._require_shape()
         out = self.system.derivative(self.result.sol, np.atleast_1d(np.asarray(s, float)), nu)
         return out[:, 0] if scalar else out
+
+    def _require_shape(self):
+        if self.result.sol is None:
+            raise ConvergenceError(f"this failed solve produced no shape to evaluate: {self.message}", self)
 
     def phi(self, s) -> np.ndarray:
         """Euler angle phi(s) carried by the solver (Eq. B8), shape (m,); rotation condition only."""
