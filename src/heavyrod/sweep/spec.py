@@ -398,7 +398,7 @@ def spec_from_mapping(mapping: dict, *, base_dir: str | os.PathLike | None = Non
             raise InputError(f"sweep.{k}", sweep[k], f"a known key: one of {', '.join(_SWEEP_KEYS)}")
     base = _base(mapping, sweep, None if base_dir is None else Path(base_dir))
     kind = sweep.get("kind", infer_kind(base))
-    if kind not in KINDS:
+    if not isinstance(kind, str) or kind not in KINDS:
         raise InputError("sweep.kind", kind, f"one of {', '.join(KINDS)}")
     warm = _option(sweep, "warm_start", False, lambda v: isinstance(v, bool), "true or false")
     chunk = _option(sweep, "chunk_size", None,
