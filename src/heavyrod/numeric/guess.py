@@ -61,7 +61,7 @@ def guess_from_solution(problem: RodProblem, solution: RodSolution) -> Guess:
     epsilon or geometry): R, R', R'' tabulated on a grid graded into the layers of ``problem`` and
     interpolated; C and Tw taken over (Tw is the given one for a specified torque)."""
     eps = min(problem.epsilon, solution.problem.epsilon)
-    s = sample_grid(eps, n=801, n_layer=200)
+    s = sample_grid(eps, n=401, n_layer=120)
     R, t, dt = (np.asarray(solution.derivative(s, nu), float) for nu in (0, 1, 2))
     Tw = float(solution.total_twist) if problem.given_total_twist is None else problem.given_total_twist
     return _assemble(problem, s, R, t, dt, np.asarray(solution.C, float), Tw)
