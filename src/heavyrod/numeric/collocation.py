@@ -12,12 +12,17 @@ parameters, ``n + k`` boundary conditions), with the calling convention of
 2. Residual: stage equations ``Y_ij - y_i - h_i sum_l A_jl F_il = 0`` and continuity
    ``y_(i+1) - y_i - h_i sum_j b_j F_ij = 0`` with ``F_ij = f(x_i + c_j h_i, Y_ij, p)``.
 3. Newton with condensation: the linearised stage equations are eliminated interval by interval
-   (batched dense solves), leaving a block-bidiagonal system in the mesh corrections ``dy_i`` and ``dp``
-   (drawn below) that is solved by a sparse LU with partial pivoting (stable for dichotomic, stiff
-   problems, unlike compactification).  Steps are damped by an Armijo line search on the residual.
-4. Error estimate: the problem is re-solved on the mesh with every interval halved; the difference
-   of the two collocation polynomials at the fine Gauss points (and of the parameters) estimates the
-   error of the coarse solution, hence bounds the error of the (returned) fine one.
+   (compiled kernels in :mod:`._kernels`; states that do not enter f, such as quadratures, drop out of
+   the dense per-interval solve), leaving a block-bidiagonal system in the mesh corrections ``dy_i``
+   and ``dp`` (drawn below).  With separated boundary conditions it is banded once ``dp`` is carried
+   as a constant state (LAPACK gbsv, partial pivoting, O(N)); otherwise a sparse LU (SuperLU).  Both
+   are stable for dichotomic, stiff problems, unlike compactification.  Steps are damped by an Armijo
+   line search on the residual; a quadratic-convergence prediction saves the last iteration.
+4. Error estimate: the problem is re-solved on the mesh with every interval halved (one Newton step
+   from the coarse solution, usually); the difference of the two collocation polynomials at the fine
+   Gauss points (in the controlled components) and of the parameters estimates the error of the
+   coarse solution, hence bounds the error of the returned fine one (by a wide margin: about
+   2^(s+1) asymptotically).
 5. Mesh refinement equidistributing that estimate (the error per interval scales as h^(s+1)).
 
 Condensed Newton system (``n`` columns per mesh node, ``k`` parameter columns at the right)::
