@@ -8,6 +8,7 @@ combined); it is never modified.
 """
 from __future__ import annotations
 
+import functools
 import math
 import re
 
@@ -18,6 +19,8 @@ from ..errors import InputError
 __all__ = ["UNITS", "DIMENSIONS", "si_value"]
 
 UNITS = pint.UnitRegistry()
+# pint's unit parser is slow (~1 ms a call) and a Unit is immutable: parse each unit text once.
+_parse_units = functools.lru_cache(maxsize=1024)(UNITS.parse_units)
 
 # Target SI unit of each physical dimension used by the lay inputs.
 DIMENSIONS = {
@@ -55,10 +58,10 @@ def _quantity(key: str, text: str, dimension: str) -> float:
     if len(unit_text) > _MAX_UNIT_CHARS:
         raise InputError(key, text, _expected(dimension) + f" (a unit of at most {_MAX_UNIT_CHARS} characters)")
     try:
-        unit = UNITS.parse_units(unit_text) if unit_text else UNITS.dimensionless
+        unit = _parse_units(unit_text) if unit_text else UNITS.dimensionless
     except Exception:  # pint raises a zoo of parser errors (undefined unit, syntax, tokenizer)
         raise InputError(key, text, _expected(dimension) + f" ('{unit_text}' is not a known unit)") from None
-    target = UNITS.parse_units(DIMENSIONS[dimension]) if DIMENSIONS[dimension] else UNITS.dimensionless
+    target = _parse_units(DIMENSIONS[dimension]) if DIMENSIONS[dimension] else UNITS.dimensionless
     if unit.dimensionality != target.dimensionality:
         raise InputError(key, text, _expected(dimension) + f" ('{unit_text}' is not of that dimension)")
     try:

@@ -78,7 +78,7 @@ def _run_lay(case, guess) -> tuple[dict, Any]:
 # Units of LayResult.summary() keys (SI, issue 4 names); anything not listed is reported without units.
 _LAY_UNITS = {
     "suspended_length": "m", "layback": "m", "water_depth": "m", "min_bend_radius": "m",
-    "max_bending_moment_position": "m", "max_sagbend_moment_position": "m", "tdp_position": "m",
+    "max_bending_moment_position": "m", "max_sagbend_moment_position": "m", "tdp_position": "m", "tdp_lateral_offset": "m",
     "reference_length": "m", "reference_catenary_layback": "m",
     "top_tension": "N", "bottom_tension": "N", "horizontal_tension": "N", "top_wall_tension": "N",
     "bottom_wall_tension": "N", "min_wall_tension": "N", "max_wall_tension": "N",
