@@ -234,6 +234,14 @@ def test_continuation_agrees_with_the_default_start(fig2_001):
     assert_allclose(sol.total_twist, fig2_001.total_twist, atol=1e-8)
 
 
+def test_continuation_alone_reaches_small_epsilon():
+    """Without the asymptotic guess: Hermite curve at eps = 0.3, continuation down to 1e-4."""
+    sol = solve(near_catenary(1e-4), initial_guess="continuation")
+    assert sol.converged and sol.diagnostics.error_estimate <= 1e-8
+    ref = solve(near_catenary(1e-4))
+    assert_allclose(sol.C, ref.C, atol=1e-8)
+
+
 def test_warm_start_from_a_solution(fig2_001):
     sol = solve(fig2(0.012), initial_guess=fig2_001)
     assert sol.converged and sol.diagnostics.iterations <= 6
