@@ -29,6 +29,7 @@ __all__ = ["solve", "branch_of", "CONTINUATION_START"]
 CONTINUATION_START = 0.3       # epsilon where the Hermite guess starts the continuation
 _CONTINUATION_TOL = 1e-5       # accuracy of the intermediate continuation steps
 _NEWTON_FAILURES = (Status.MAX_ITERATIONS, Status.SINGULAR, Status.NOT_FINITE)   # continuation may help
+_CHECK_POINTS = 1001           # uniform check points (plus the 2 x 400 graded into the clamp layers)
 _CHECK_FACTOR = 1e3            # a check this many times the tolerance is a failure (CHECK_FAILED) ...
 _CHECK_FLOOR = 1e-6            # ... or above this, whichever is larger (the check's own quadrature errors)
 
@@ -176,7 +177,7 @@ def _finish(problem, result, notes, start, tol, throw) -> NumericSolution:
     if result.sol is not None and result.success and result.x.size and _finite(result):
         elapsed = time.perf_counter() - start
         provisional = NumericSolution(problem, result, status, None)
-        checks = check_solution(provisional)
+        checks = check_solution(provisional, n=_CHECK_POINTS)
         if not math.isfinite(checks.max) or checks.max > max(_CHECK_FACTOR * tol, _CHECK_FLOOR):
             status = Status.CHECK_FAILED
             notes.append(f"a-posteriori check failed: {checks}")
