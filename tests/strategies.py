@@ -19,9 +19,10 @@ from hypothesis import strategies as st
 
 from heavyrod.campaign import N_COORDINATES, problem_from_unit
 
-__all__ = ["unit_points", "feasible_problems", "junk", "bad_scalar", "bad_positive", "bad_epsilon", "bad_sigma",
-           "bad_vector", "bad_end", "bad_unit_vector", "any_value", "toml_junk", "toml_junk_moderate", "toml_value", "toml_document",
-           "mutated_mappings", "raw_files", "cli_error_line", "SolverReached", "stub_solvers"]
+__all__ = ["unit_points", "feasible_problems", "junk", "bad_scalar", "bad_positive", "bad_epsilon",
+           "bad_sigma", "bad_vector", "bad_end", "bad_unit_vector", "any_value", "toml_junk",
+           "toml_junk_moderate", "toml_value", "toml_document", "mutated_mappings", "raw_files",
+           "cli_error_line", "SolverReached", "stub_solvers"]
 
 unit_points = st.tuples(*[st.floats(0.0, 1.0, allow_nan=False)] * N_COORDINATES)
 """Points of the unit cube [0, 1]^N_COORDINATES, the coordinates of a campaign case."""

@@ -174,10 +174,9 @@ def test_solve_missing_file_or_directory_is_exit_2(path, no_solver, tmp_path):
     _run_bad(["solve", tmp_path / path, "--json", out / "d.json"], out, "case file")
 
 
-@pytest.mark.xfail(strict=True, reason="config.load_toml: tomllib raises RecursionError (not TOMLDecodeError) "
-                                        "on deeply nested arrays/inline tables; it escapes as a traceback")
 @pytest.mark.parametrize("text", ["a = " + "[" * 2000 + "]" * 2000, "a = " + "{b = " * 2000 + "1" + "}" * 2000])
 def test_deeply_nested_toml_is_an_input_error(text, tmp_path):
+    """Regression (fixed in config.load_toml by its owner): tomllib's RecursionError escaped."""
     (tmp_path / "deep.toml").write_text(text)
     with pytest.raises(heavyrod.InputError) as info:
         heavyrod.config.load_toml(tmp_path / "deep.toml")
@@ -304,9 +303,11 @@ SWEEP_BASE = {"sweep": {"description": "fuzz", "base": str(ROOT / "examples" / "
 _FEW = hs.toml_junk_moderate.filter(lambda v: not (isinstance(v, int) and v > 20))  # no 1e6-point sweeps
 _AXIS_JUNK = st.one_of(
     hs.toml_junk_moderate,
-    st.fixed_dictionaries({"start": hs.toml_junk_moderate, "stop": st.just(86), "num": st.just(2), "unit": st.just("deg")}),
+    st.fixed_dictionaries({"start": hs.toml_junk_moderate, "stop": st.just(86), "num": st.just(2),
+                           "unit": st.just("deg")}),
     st.fixed_dictionaries({"start": st.just(74), "stop": st.just(86), "num": _FEW}),
-    st.fixed_dictionaries({"start": st.just(74), "stop": st.just(86), "num": st.just(2), "unit": hs.toml_junk_moderate}),
+    st.fixed_dictionaries({"start": st.just(74), "stop": st.just(86), "num": st.just(2),
+                           "unit": hs.toml_junk_moderate}),
     st.fixed_dictionaries({"start": st.just(74), "stop": st.just(86), "step": _FEW.filter(
         lambda v: not isinstance(v, (int, float)) or isinstance(v, bool) or v == 0 or abs(v) > 0.1)}),
     st.sampled_from([[], ["80 deg", "80 deg"], ["80 deg", "1 m"], ["80 kg"], {"start": 74}, {"num": 3},

@@ -78,35 +78,30 @@ def test_extreme_but_valid_inputs_reach_the_solver_or_fail_cleanly(example, tabl
     assert _outcome(_with(example, table, key, value, model)) in ("reached", "input error")
 
 
-def _bug(reason):
-    return pytest.mark.xfail(strict=True, reason=reason)
-
-
+# Found by the fuzzing below and fixed by the lay owner; each id says what used to happen.
 REGRESSIONS = [
-    pytest.param(PIPE, "pipe", "outer_diameter", "1e200 km", id="huge-diameter",
-                 marks=_bug("lay/case.py displaced_mass_per_length: D**2 raises OverflowError")),
-    pytest.param(PIPE, "pipe", "outer_diameter", 10**18, id="diameter-1e18-m",
-                 marks=_bug("lay/case.py sigma: steel area D^2 - d^2 cancels to 0, m = 0, ZeroDivisionError")),
-    pytest.param(PIPE, "pipe", "wall_thickness", 1e-300, id="tiny-wall",
-                 marks=_bug("lay: wall 1e-300 m gives m = 0 / B = 0 and a ZeroDivisionError")),
-    pytest.param(PIPE, "vessel", "stern_angle", 1e-92, id="stern-angle-1e-92-rad",
-                 marks=_bug("lay/catenary.py length_for_depth: a2 = hypot(1, beta) - beta cancels to 0, "
-                            "ZeroDivisionError")),
-    pytest.param(PIPE, "vessel", "stern_angle", 5e-324, id="stern-angle-denormal",
-                 marks=_bug("lay: InputError names the internal 'beta', not vessel.stern_angle")),
-    pytest.param(PIPE, "vessel", "stern_angle", "89.9999999999 deg", id="stern-angle-near-90",
-                 marks=_bug("lay/setup.py: InputError names 'end_tangent' (RodProblem's), not vessel.stern_angle")),
-    pytest.param(PIPE, "pipe", "contents_density", 1e300, id="huge-contents-density",
-                 marks=_bug("lay/setup.py: Scales.epsilon's InputError names 'bending_stiffness', a key "
-                            "that a pipe config does not have")),
-    pytest.param(PIPE, "environment", "gravity", 1e308, id="huge-gravity",
-                 marks=_bug("lay/setup.py: InputError names Scales' 'submerged_weight' (w = inf)")),
-    pytest.param(PIPE, "environment", "water_depth", 1.7976931348623155e308, id="max-float-depth",
-                 marks=_bug("lay/setup.py: InputError names Scales' 'length' (L = inf)")),
-    pytest.param(CABLE, "cable", "torsional_stiffness", 5e-324, id="denormal-torsional-stiffness",
-                 marks=_bug("lay/setup.py: InputError names RodProblem's 'kappa' (K/B underflows to 0)")),
-    pytest.param(CABLE, "cable", "bending_stiffness", 1e-300, id="tiny-bending-stiffness",
-                 marks=_bug("lay/setup.py: InputError names RodProblem's 'epsilon', not cable.bending_stiffness")),
+    # was: lay/case.py displaced_mass_per_length: D**2 raises OverflowError
+    pytest.param(PIPE, "pipe", "outer_diameter", "1e200 km", id="huge-diameter"),
+    # was: lay/case.py sigma: steel area D^2 - d^2 cancels to 0, m = 0, ZeroDivisionError
+    pytest.param(PIPE, "pipe", "outer_diameter", 10**18, id="diameter-1e18-m"),
+    # was: lay: wall 1e-300 m gives m = 0 / B = 0 and a ZeroDivisionError
+    pytest.param(PIPE, "pipe", "wall_thickness", 1e-300, id="tiny-wall"),
+    # was: lay/catenary.py length_for_depth: a2 = hypot(1, beta) - beta cancels to 0, ZeroDivisionError
+    pytest.param(PIPE, "vessel", "stern_angle", 1e-92, id="stern-angle-1e-92-rad"),
+    # was: lay: InputError names the internal 'beta', not vessel.stern_angle
+    pytest.param(PIPE, "vessel", "stern_angle", 5e-324, id="stern-angle-denormal"),
+    # was: lay/setup.py: InputError names 'end_tangent' (RodProblem's), not vessel.stern_angle
+    pytest.param(PIPE, "vessel", "stern_angle", "89.9999999999 deg", id="stern-angle-near-90"),
+    # was: lay/setup.py: Scales.epsilon's InputError names 'bending_stiffness', a key that a pipe config does not have
+    pytest.param(PIPE, "pipe", "contents_density", 1e300, id="huge-contents-density"),
+    # was: lay/setup.py: InputError names Scales' 'submerged_weight' (w = inf)
+    pytest.param(PIPE, "environment", "gravity", 1e308, id="huge-gravity"),
+    # was: lay/setup.py: InputError names Scales' 'length' (L = inf)
+    pytest.param(PIPE, "environment", "water_depth", 1.7976931348623155e308, id="max-float-depth"),
+    # was: lay/setup.py: InputError names RodProblem's 'kappa' (K/B underflows to 0)
+    pytest.param(CABLE, "cable", "torsional_stiffness", 5e-324, id="denormal-torsional-stiffness"),
+    # was: lay/setup.py: InputError names RodProblem's 'epsilon', not cable.bending_stiffness
+    pytest.param(CABLE, "cable", "bending_stiffness", 1e-300, id="tiny-bending-stiffness"),
 ]
 
 
@@ -118,13 +113,6 @@ def test_degenerate_inputs_are_input_errors_naming_a_config_key(example, table, 
 _VALUES = st.one_of(hs.toml_junk, st.sampled_from(
     [1e300, 1e-300, 5e-324, "1e200 km", "1e-200 mm", 10**18, "1e-12 deg", "1e300 N*m", "1e-300 kg/m", "1e300 GPa",
      "-1 m", "0 m", "0 deg", "90 deg", "1 kg", "1 s", "1 degC", "nan m", "inf m", "1e999 m"]))
-
-
-# Violations with an open regression test above: tolerated by the fuzz test below until fixed (then
-# the regression XPASSes strictly and the entry here must go too).
-KNOWN_OPEN = ("OverflowError", "ZeroDivisionError", "InputError naming 'beta'", "InputError naming 'end_tangent'",
-              "InputError naming 'bending_stiffness'", "InputError naming 'submerged_weight'",
-              "InputError naming 'length'", "InputError naming 'kappa'", "InputError naming 'epsilon'")
 
 
 @pytest.mark.parametrize("model", ["clamped", "touchdown"])
@@ -140,5 +128,4 @@ def test_any_single_value_reaches_the_solver_or_is_an_input_error_naming_a_key(e
     key = data.draw(st.sampled_from(sorted(_SCHEMA[table])))
     mapping.setdefault(table, {})[key] = data.draw(_VALUES, label=f"{table}.{key}")
     mapping["seabed"] = {"model": model}
-    outcome = _outcome(mapping)
-    assert outcome in ("reached", "input error") or outcome.startswith(KNOWN_OPEN), outcome
+    assert _outcome(mapping) in ("reached", "input error")
