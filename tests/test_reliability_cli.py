@@ -411,3 +411,10 @@ def test_atomic_writes_leave_special_files_in_place(tmp_path):
     assert stat.S_ISFIFO(os.stat(fifo).st_mode)
     assert received and '"converged": true' in received[0]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe"]
+
+
+@pytest.mark.parametrize("flag, value", [("--eps", "nan"), ("--eps", "0"), ("--theta1", "90"), ("--kappa", "-1"),
+                                         ("--tol", "0"), ("--max-nodes", "1"), ("--sigma", "1")])
+def test_compare_bad_flag_value_is_exit_2(flag, value, no_solver, tmp_path):
+    flags = {k: v for k, v in SOLVE_FLAGS.items() if k not in ("--method", "--points")}
+    _run_bad(["compare", *_flags({**flags, flag: [value]}), "--json", tmp_path / "c.json"], tmp_path, flag)
