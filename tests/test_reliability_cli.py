@@ -382,10 +382,9 @@ def test_sweep_huge_ranges_are_exit_2(axis, tmp_path):
     assert proc.returncode == 2 and len(proc.stderr.splitlines()) == 1 and "axes" in proc.stderr, proc.stderr[-500:]
 
 
-@pytest.mark.xfail(strict=True, reason="sweep/spec.py:397 `kind not in KINDS` (a dict): an unhashable sweep.kind "
-                                        "(a TOML array or table) raises TypeError, a traceback at the CLI")
 @pytest.mark.parametrize("kind", [[1], {"a": 1}], ids=["array", "table"])
 def test_sweep_unhashable_kind_is_exit_2(kind, no_solver, tmp_path):
+    """Regression (fixed in sweep/spec.py by its owner): `kind not in KINDS` raised TypeError."""
     mapping = copy.deepcopy(SWEEP_BASE)
     mapping["sweep"]["kind"] = kind
     (tmp_path / "sweep.toml").write_text(hs.toml_document(mapping))
@@ -418,3 +417,11 @@ def test_atomic_writes_leave_special_files_in_place(tmp_path):
 def test_compare_bad_flag_value_is_exit_2(flag, value, no_solver, tmp_path):
     flags = {k: v for k, v in SOLVE_FLAGS.items() if k not in ("--method", "--points")}
     _run_bad(["compare", *_flags({**flags, flag: [value]}), "--json", tmp_path / "c.json"], tmp_path, flag)
+
+
+@pytest.mark.parametrize("args, name", [(["nosuchcmd"], "nosuchcmd"), (["--bogus"], "--bogus"),
+                                        (["lay"], "case"), (["sweep", "x.toml"], "--out")])
+def test_top_level_usage_errors_are_one_line(args, name):
+    """Fixed in cli/app.py: an unknown command or top-level option printed click's 5-line panel."""
+    result, _ = _invoke(args)
+    hs.cli_error_line(result, name)

@@ -150,9 +150,8 @@ def test_forced_failures_are_clean(options):
         heavyrod.solve(p, throw=True, **options)
 
 
-@pytest.mark.xfail(strict=True, reason="numeric/solution.py: evaluating a failed solve without a shape raises a "
-                                        "bare ValueError, not a heavyrod error (HeavyrodError/ConvergenceError)")
 def test_failed_solution_evaluation_raises_a_typed_error_or_is_finite():
+    """Regression (fixed in numeric/solution.py by its owner): a bare ValueError was raised."""
     p = heavyrod.RodProblem.from_angles(0.01, (0.75, 0.2, 0.1), 0.0, -math.pi / 2)
     sol = heavyrod.solve(p, max_nodes=10)
     try:

@@ -9,7 +9,7 @@ import functools
 import sys
 
 import typer
-from typer.core import TyperCommand
+from typer.core import TyperCommand, TyperGroup
 
 try:  # typer >= 0.2x vendors click as typer._click
     from typer._click.exceptions import UsageError
@@ -18,10 +18,35 @@ except ImportError:  # pragma: no cover - older typer on the real click
 
 from ..errors import InputError
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
-                  help="heavyrod: heavy, bent and twisted elastic rods (pipelines, cables) between two clamps.")
-
 EXIT_OK, EXIT_INPUT, EXIT_NOT_CONVERGED = 0, 2, 3
+
+
+def _usage_error_exit(exc: UsageError):
+    print(f"heavyrod: error: {' '.join(exc.format_message().split())}", file=sys.stderr)
+    raise typer.Exit(EXIT_INPUT) from None
+
+
+class OneLineUsageGroup(TyperGroup):
+    """The top-level group: an unknown command or option (``heavyrod nosuchcmd``) is one line on
+    stderr and exit 2 as well; ``heavyrod`` alone still prints the help."""
+
+    def parse_args(self, ctx, args):
+        if not args:
+            return super().parse_args(ctx, args)
+        try:
+            return super().parse_args(ctx, args)
+        except UsageError as exc:
+            _usage_error_exit(exc)
+
+    def resolve_command(self, ctx, args):
+        try:
+            return super().resolve_command(ctx, args)
+        except UsageError as exc:
+            _usage_error_exit(exc)
+
+
+app = typer.Typer(cls=OneLineUsageGroup, add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                  help="heavyrod: heavy, bent and twisted elastic rods (pipelines, cables) between two clamps.")
 
 
 class OneLineUsageErrors(TyperCommand):
@@ -33,8 +58,7 @@ class OneLineUsageErrors(TyperCommand):
         try:
             return super().parse_args(ctx, args)
         except UsageError as exc:
-            print(f"heavyrod: error: {' '.join(exc.format_message().split())}", file=sys.stderr)
-            raise typer.Exit(EXIT_INPUT) from None
+            _usage_error_exit(exc)
 
 
 def input_errors_exit_2(fn):
