@@ -307,6 +307,7 @@ class CampaignSummary:
     started: float = field(default_factory=time.time)
     stopped_early: str = ""
     wall_seconds: float = 0.0
+    commit: str = field(default_factory=lambda: _git_commit())
 
     def add(self, result: CaseResult) -> None:
         self.results.append(result)
@@ -335,14 +336,21 @@ class CampaignSummary:
                                                      if self.stopped_early else ""),
         ]
         rows += [f"- {o.value}: {counts.get(o, 0)}" for o in Outcome]
+        if self.method == "asymptotic":
+            compared = [r for r in self.results if r.detail.startswith("max|R_num")]
+            worst = max((r.badness for r in compared), default=0.0)
+            rows += [f"- (asymptotic: 'converged' = succeeded, and within its error estimate where compared; "
+                     f"compared with a converged numerical solution: {len(compared)} cases with eps <= "
+                     f"{AGREEMENT_EPSILON:g} and no ValidityWarning, largest error/estimate {worst:.3g})"]
         with_warnings = sum(1 for r in self.results if r.warnings)
         validity = sum(1 for r in self.results if "ValidityWarning" in r.warnings)
         rows += [
             f"- cases that raised warnings: {with_warnings} (ValidityWarning: {validity})",
             f"- time per case: median {np.median(seconds):.3g} s, 95th percentile "
             f"{np.percentile(seconds, 95):.3g} s, max {seconds.max():.3g} s, total {seconds.sum():.1f} s "
-            f"of solver time; wall time {self.wall_seconds:.0f} s with {self.workers} worker process(es)",
-            f"- heavyrod {_version()}, git {_git_commit()}",
+            f"of solver time; wall time {self.wall_seconds or time.time() - self.started:.0f} s with "
+            f"{self.workers} worker process(es)",
+            f"- heavyrod {_version()}, source tree at git commit {self.commit} when the campaign started",
             "",
             "### By epsilon",
             "",
