@@ -15,6 +15,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from ..report import evaluable
 from ..solution import RodSolution, sample_grid
 from .case import LayCase
 from .setup import LaySetup
@@ -67,11 +68,7 @@ class LayResult:
     @property
     def evaluable(self) -> bool:
         """False when a failed solve left no solution to evaluate (its shape outputs are then None)."""
-        try:
-            self.solution.derivative(np.array([0.5]), 0)
-        except ValueError:
-            return False
-        return True
+        return evaluable(self.solution)
 
     # -- the quantities along the line --------------------------------------------------------------
     def _grid(self, points: int) -> np.ndarray:
