@@ -44,7 +44,7 @@ def _short_repr(value: Any) -> str:
     """repr(value) on one line and of bounded length, so that an error message stays one line even for
     a huge number, a long string or a multi-line numpy array."""
     short = reprlib.Repr()
-    short.maxstring, short.maxlong, short.maxother = 80, 40, 80
+    short.maxstring, short.maxlong, short.maxother = 400, 40, 200  # room for file paths
     return re.sub(r"\s*\n\s*", " ", short.repr(value))
 
 
