@@ -208,11 +208,13 @@ def _require_rotation(problem: RodProblem):
 
 def _bvp(problem: RodProblem, s, y, p, tol: float, max_nodes: int):
     eps, kappa = problem.epsilon, problem.kappa
-    return solve_bvp(lambda x, yy, pp: rhs(x, yy, pp, eps, kappa),
-                     lambda ya, yb, pp: boundary_residual(ya, yb, pp, problem),
-                     s, y, p=p, tol=tol, max_nodes=max_nodes,
-                     fun_jac=lambda x, yy, pp: rhs_jacobian(x, yy, pp, eps, kappa),
-                     bc_jac=lambda ya, yb, pp: boundary_jacobian(ya, yb, pp, problem))
+    # far-off Newton iterates can hit the Euler-angle singularity (t_x = t_z = 0); solve_bvp copes
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        return solve_bvp(lambda x, yy, pp: rhs(x, yy, pp, eps, kappa),
+                         lambda ya, yb, pp: boundary_residual(ya, yb, pp, problem),
+                         s, y, p=p, tol=tol, max_nodes=max_nodes,
+                         fun_jac=lambda x, yy, pp: rhs_jacobian(x, yy, pp, eps, kappa),
+                         bc_jac=lambda ya, yb, pp: boundary_jacobian(ya, yb, pp, problem))
 
 
 def solve_from_guess(problem: RodProblem, s, y, p, *, tol: float = 1e-8,

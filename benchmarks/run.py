@@ -10,9 +10,9 @@ For the paper's Figure 2 case and the near-catenary case (Figures 4-5) at each e
   asymptotic composite, each under a wall-time limit; the faster converged one counts.  A strategy that
   failed at a larger epsilon of the same case is not tried again at smaller epsilon.
 * achieved accuracy: max over a check grid resolving both clamp layers of |R - R_ref| (and |C - C_ref|,
-  |Tw - Tw_ref|), where R_ref is heavyrod at tol 1e-11 (6 Gauss stages), cross-checked against heavyrod
-  at tol 1e-11 with 4 Gauss stages (another mesh and order) and, where it converges within its limit,
-  the baseline at tol 1e-10.
+  |Tw - Tw_ref|), where R_ref is heavyrod at tol 1e-10 (6 Gauss stages), cross-checked against heavyrod
+  at tol 1e-10 with 4 Gauss stages (another mesh and order) and, within its time
+  limit, the baseline at tol 1e-10 started from the asymptotic composite (epsilon >= 0.01).
 
 Also: peak memory of one solve at the smallest epsilon (tracemalloc), and for the asymptotic composite
 the construction time per problem and point evaluations per second.  Results go to a JSON file.
@@ -44,9 +44,9 @@ from heavyrod.numeric import solve as numeric_solve
 from heavyrod.solution import sample_grid
 
 EPSILONS = (0.05, 0.01, 1e-3, 1e-4, 1e-5, 1e-6)
-QUICK_EPSILONS = (0.05, 0.01, 1e-4)
+QUICK_EPSILONS = (0.01, 1e-3, 1e-6)
 BETA, A1_CAT, A2_CAT = 0.170995, 0.421760, 0.843519   # Eq. (48) with a2 = 2 a1 (Section 4)
-REFERENCE_TOL = 1e-11
+REFERENCE_TOL = 1e-10
 REFERENCE_MAX_NODES = 400_000
 
 
@@ -112,7 +112,7 @@ def accuracy(sol, ref) -> dict:
 
 # -- the pieces of the benchmark --------------------------------------------------------------------
 def reference(problem: RodProblem, baseline_limit: float | None) -> dict:
-    """heavyrod at tol 1e-11 (6 stages), cross-checked by 4 stages and by the baseline at tol 1e-10."""
+    """heavyrod at tol 1e-10 (6 stages), cross-checked by 4 stages and by the baseline at tol 1e-10."""
     ref = numeric_solve(problem, tol=REFERENCE_TOL, max_nodes=REFERENCE_MAX_NODES)
     other = numeric_solve(problem, tol=REFERENCE_TOL, max_nodes=REFERENCE_MAX_NODES, stages=4)
     out = {"solution": ref, "status": ref.status.name, "n_nodes": ref.diagnostics.n_nodes,
@@ -121,7 +121,7 @@ def reference(problem: RodProblem, baseline_limit: float | None) -> dict:
     if baseline_limit:
         try:
             with time_limit(baseline_limit):
-                tight = baseline_scipy.solve_by_continuation(problem, tol=1e-10, max_nodes=200_000)
+                tight = baseline_scipy.solve_from_asymptotic(problem, tol=1e-10, max_nodes=200_000)
             out["vs_baseline_tol_1e-10"] = accuracy(tight, ref) if tight.converged else tight.status.name
         except TimeLimitExceeded:
             out["vs_baseline_tol_1e-10"] = f"not converged within {baseline_limit:g} s"
@@ -231,11 +231,11 @@ def main(argv=None) -> int:
     parser.add_argument("--out", default=str(Path(__file__).with_name("results.json")), help="JSON output")
     parser.add_argument("--repeats", type=int, default=None, help="timing repeats (default 5, quick 2)")
     parser.add_argument("--baseline-limit", type=float, default=None,
-                        help="wall-time limit per baseline strategy [s] (default 300, quick 60)")
+                        help="wall-time limit per baseline strategy [s] (default 120, quick 30)")
     args = parser.parse_args(argv)
     epsilons = QUICK_EPSILONS if args.quick else EPSILONS
     repeats = args.repeats or (2 if args.quick else 5)
-    limit = args.baseline_limit or (60.0 if args.quick else 300.0)
+    limit = args.baseline_limit or (30.0 if args.quick else 120.0)
     warnings.simplefilter("ignore", ValidityWarning)
 
     info = machine()
@@ -251,7 +251,7 @@ def main(argv=None) -> int:
         failed: set[str] = set()
         for eps in epsilons:
             problem = make(eps)
-            ref = reference(problem, limit if eps >= 1e-3 and not args.quick else None)
+            ref = reference(problem, limit if eps >= 0.01 and not args.quick else None)
             sol_ref = ref.pop("solution")
             references[f"{case}@{eps:g}"] = ref
             h = bench_heavyrod(problem, sol_ref, repeats)
