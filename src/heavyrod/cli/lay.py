@@ -55,6 +55,8 @@ def _print_summary(result: LayResult, summary: dict) -> None:
     from rich.console import Console
     from rich.table import Table
 
+    from ..lay import SUMMARY_UNITS
+
     title = result.case.title or f"heavyrod lay: {summary['section']}"
     table = Table(title=title, caption=f"{summary['model']} model, method {summary['method']}: "
                   f"{summary['method_note']}")
@@ -69,7 +71,8 @@ def _print_summary(result: LayResult, summary: dict) -> None:
         table.add_row(label, "n/a" if value is None else f"{value * scale:.6g}", unit)
     for key, value in summary.items():  # model-specific extras (e.g. the touchdown point)
         if key in result.extra and isinstance(value, (int, float)) and not isinstance(value, bool):
-            table.add_row(key.replace("_", " "), f"{value:.6g}", "SI")
+            unit = SUMMARY_UNITS.get(key) or ""
+            table.add_row(key.replace("_", " "), f"{value:.6g}", "" if unit == "1" else unit)
     for key, label in _UTILISATION:
         if key in summary:
             table.add_row(f"utilisation: {label}", f"{summary[key]:.3f}", "PASS" if summary[key] <= 1 else "FAIL")

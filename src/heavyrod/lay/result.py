@@ -20,7 +20,7 @@ from ..solution import RodSolution, sample_grid
 from .case import LayCase
 from .setup import LaySetup
 
-__all__ = ["LayResult", "PROFILE_COLUMNS"]
+__all__ = ["LayResult", "PROFILE_COLUMNS", "SUMMARY_UNITS", "refine_peak"]
 
 # Profile columns and their units (the CSV header).
 PROFILE_COLUMNS = {
@@ -33,6 +33,37 @@ _SHAPE_KEYS = ("top_tension", "bottom_tension", "top_wall_tension", "bottom_wall
                "top_clamp_moment")
 _PROFILE_LAYER_POINTS = 60  # extra points graded into each end layer of the profile
 
+
+# SI unit of each LayResult.summary() key (issue 4 names; "1" = dimensionless), for tables and sweeps.
+SUMMARY_UNITS = {
+    "suspended_length": "m", "layback": "m", "water_depth": "m", "min_bend_radius": "m",
+    "max_bending_moment_position": "m", "max_sagbend_moment_position": "m", "tdp_position": "m", "tdp_lateral_offset": "m", "vessel_input_value": None,
+    "reference_length": "m", "reference_catenary_layback": "m",
+    "top_tension": "N", "bottom_tension": "N", "horizontal_tension": "N", "top_wall_tension": "N",
+    "bottom_wall_tension": "N", "min_wall_tension": "N", "max_wall_tension": "N",
+    "max_effective_tension": "N", "force_scale": "N", "tdp_reaction": "N", "tdp_lateral_reaction": "N",
+    "max_bending_moment": "N m", "bottom_clamp_moment": "N m", "top_clamp_moment": "N m",
+    "twisting_moment": "N m", "moment_scale": "N m", "max_sagbend_moment": "N m", "tdp_moment": "N m",
+    "vessel_clamp_moment": "N m",
+    "max_bending_strain": "1", "max_sagbend_strain": "1", "max_bending_stress": "Pa",
+    "total_twist": "1", "epsilon": "1", "epsilon_reference": "1", "sigma": "1", "kappa": "1",
+    "a1": "1", "a2": "1", "a3": "1", "beta": "1", "max_residual": "1", "stern_angle_deg": "deg",
+    "mass_per_length": "kg/m", "displaced_mass_per_length": "kg/m", "submerged_weight": "N/m",
+    "bending_stiffness": "N m^2", "torsional_stiffness": "N m^2",
+    "tension_utilisation": "1", "bending_strain_utilisation": "1", "bend_radius_utilisation": "1",
+}
+
+
+def refine_peak(f, s: np.ndarray, i: int, passes: int = 3) -> tuple[float, float]:
+    """(s, f(s)) at the maximum of ``f`` near the grid maximum ``s[i]``: ``passes`` re-samplings of the
+    neighbouring interval with 201 points each.  ``f`` maps an array of s (shape (m,)) to shape (m,)."""
+    lo, hi = s[max(i - 1, 0)], s[min(i + 1, s.size - 1)]
+    for _ in range(passes):
+        s = np.linspace(lo, hi, 201)
+        values = f(s)
+        i = int(np.argmax(values))
+        lo, hi = s[max(i - 1, 0)], s[min(i + 1, s.size - 1)]
+    return float(s[i]), float(values[i])
 
 @dataclass(frozen=True)
 class LayResult:
@@ -162,7 +193,8 @@ class LayResult:
         end_moment = np.linalg.norm(sol.bending_moment(ends), axis=0) * scales.moment
         end_effective = sol.effective_tension(ends) * scales.force
         end_wall = sol.tension(ends) * scales.force
-        i_max = int(np.argmax(moment))
+        s_max, M_max = refine_peak(lambda x: np.linalg.norm(sol.bending_moment(x), axis=0) * scales.moment,
+                                   s, int(np.argmax(moment)))
         max_strain = float(np.max(curvature)) * self.case.section.strain_diameter / 2.0
         E = self.case.section.youngs_modulus
         return {
@@ -174,8 +206,8 @@ class LayResult:
             "min_wall_tension": float(np.min(wall)),
             "max_wall_tension": float(np.max(wall)),
             "max_effective_tension": float(np.max(sol.effective_tension(s))) * scales.force,
-            "max_bending_moment": float(moment[i_max]),
-            "max_bending_moment_position": float(s[i_max]) * scales.length,
+            "max_bending_moment": M_max,
+            "max_bending_moment_position": s_max * scales.length,
             "max_bending_strain": max_strain,
             "max_bending_stress": None if E is None else E * max_strain,
             "min_bend_radius": float(1.0 / np.max(curvature)) if np.max(curvature) > 0 else None,

@@ -25,7 +25,7 @@ from ..scales import Scales
 from ..touchdown import TouchdownProblem
 from .case import LayCase
 from .catenary import NearCatenary
-from .result import LayResult
+from .result import LayResult, refine_peak
 from .setup import LaySetup
 
 __all__ = ["touchdown_problem", "analyse_touchdown", "sagbend_maximum"]
@@ -80,14 +80,8 @@ def sagbend_maximum(solution, points: int = _SAGBEND_POINTS) -> tuple[float, flo
     inner = np.flatnonzero((M[1:-1] >= M[:-2]) & (M[1:-1] >= M[2:])) + 1
     if inner.size == 0:
         return None
-    i = inner[np.argmax(M[inner])]
-    lo, hi = s[i - 1], s[i + 1]
-    for _ in range(3):
-        s = np.linspace(lo, hi, 201)
-        M = np.linalg.norm(solution.bending_moment(s), axis=0)
-        i = int(np.argmax(M))
-        lo, hi = s[max(i - 1, 0)], s[min(i + 1, s.size - 1)]
-    return float(s[i]), float(M[i])
+    return refine_peak(lambda x: np.linalg.norm(solution.bending_moment(x), axis=0), s,
+                       int(inner[np.argmax(M[inner])]))
 
 
 def _extra(case: LayCase, problem: TouchdownProblem, ref: Scales, sol, scales: Scales) -> dict:

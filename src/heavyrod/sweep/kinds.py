@@ -75,28 +75,10 @@ def _run_lay(case, guess) -> tuple[dict, Any]:
     return outputs, (result.solution if usable else None)
 
 
-# Units of LayResult.summary() keys (SI, issue 4 names); anything not listed is reported without units.
-_LAY_UNITS = {
-    "suspended_length": "m", "layback": "m", "water_depth": "m", "min_bend_radius": "m",
-    "max_bending_moment_position": "m", "max_sagbend_moment_position": "m", "tdp_position": "m", "tdp_lateral_offset": "m",
-    "reference_length": "m", "reference_catenary_layback": "m",
-    "top_tension": "N", "bottom_tension": "N", "horizontal_tension": "N", "top_wall_tension": "N",
-    "bottom_wall_tension": "N", "min_wall_tension": "N", "max_wall_tension": "N",
-    "max_effective_tension": "N", "force_scale": "N", "tdp_reaction": "N", "tdp_lateral_reaction": "N",
-    "max_bending_moment": "N m", "bottom_clamp_moment": "N m", "top_clamp_moment": "N m",
-    "twisting_moment": "N m", "moment_scale": "N m", "max_sagbend_moment": "N m", "tdp_moment": "N m",
-    "vessel_clamp_moment": "N m",
-    "max_bending_strain": "1", "max_sagbend_strain": "1", "max_bending_stress": "Pa",
-    "total_twist": "1", "epsilon": "1", "epsilon_reference": "1", "sigma": "1", "kappa": "1",
-    "a1": "1", "a2": "1", "a3": "1", "beta": "1", "max_residual": "1", "stern_angle_deg": "deg",
-    "mass_per_length": "kg/m", "displaced_mass_per_length": "kg/m", "submerged_weight": "N/m",
-    "bending_stiffness": "N m^2", "torsional_stiffness": "N m^2",
-    "tension_utilisation": "1", "bending_strain_utilisation": "1", "bend_radius_utilisation": "1",
-}
-
-
 def _lay_units(name: str) -> str | None:
-    return _LAY_UNITS.get(name)
+    from ..lay import SUMMARY_UNITS
+
+    return SUMMARY_UNITS.get(name)
 
 
 KINDS: dict[str, Kind] = {
