@@ -183,7 +183,8 @@ def test_touchdown_model_dispatch():
         assert analyse(case).model == "touchdown"
 
 
-@pytest.mark.parametrize("name", ["pipe_jlay_12in_1500m", "power_cable_500m", "telecom_cable_5000m"])
+@pytest.mark.parametrize("name", ["pipe_jlay_12in_1500m", "pipe_jlay_12in_1500m_touchdown", "power_cable_500m",
+                                  "telecom_cable_5000m"])
 def test_shipped_examples_run(name):
     case = LayCase.from_toml(EXAMPLES / f"{name}.toml")
     result = analyse(case)
