@@ -287,6 +287,9 @@ def run_case(problem: RodProblem, method: str = "numeric", *, index: int = -1, u
             tb = traceback.extract_tb(exc.__traceback__)[-1]
             outcome = Outcome.UNEXPECTED
             detail = f"{type(exc).__name__}: {exc} (at {tb.filename}:{tb.lineno})"
+            if timeout and time.perf_counter() - t0 >= timeout:
+                # the alarm fired inside compiled (numba) code, which re-raises it as a SystemError
+                detail = f"timeout after {timeout:g} s (surfaced as {detail})"
             badness = math.inf
     names = tuple(sorted({w.category.__name__ for w in caught}))
     return CaseResult(index=index, unit=tuple(float(x) for x in unit), method=method, outcome=outcome,
