@@ -53,6 +53,9 @@ REGRESSION_UNITS = [
 # Campaign finds, open: the asymptotic error exceeds its own documented estimate (all near-taut chords,
 # |A1| ~ 0.85-0.95, epsilon < 1e-3) -- asymptotic owner (AsymptoticSolution.error_estimate).
 ASYMPTOTIC_BEYOND_ESTIMATE = [
+    # seed 1 case 7914 (second run, worst of 25 in 3504 compared): ratio 12.6
+    (0.019913264296877342, 0.9397897416936771, 0.05631995511640342, 0.8707990925028584, 0.29411083039097197,
+     0.37603095226568173, 0.5979020933415842, 0.797703074088979, 0.830068395601746, 0.3420271120074472),
     # seed 1 case 1156: ratio 1.22
     (0.262653293247186, 0.9575428052052337, 0.8698347088625741, 0.9893639680786785, 0.7145977854991591,
      0.28840011676414, 0.8123573363475853, 0.2875404893716744, 0.4227182655651117, 0.6903876833570498),
@@ -70,18 +73,16 @@ ASYMPTOTIC_BEYOND_ESTIMATE = [
      0.14070606297065458, 0.05315448953986257, 0.9556849551739265, 0.8951189823377163, 0.5674153556958573),
 ]
 
-# Campaign finds, open: the numerical solve runs for minutes (> 500 s seen; stuck in the compiled
-# condensation of collocation._newton_correction, so even an alarm cannot stop it) -- numeric owner.
+# Campaign finds, open: the numerical solve runs for more than a minute (80 s and more on the final code;
+# inside the compiled condensation of collocation._newton_correction) -- numeric owner.  Three earlier
+# ones (seed 0 cases 687, 700, 952: up to ~9 min) finish in 4-43 s since the owner's later commits.
 NUMERIC_HANGS = [
-    # seed 0 case 687, epsilon 0.0402
-    (0.788964603633749, 0.04622988832262431, 0.4433846978772965, 0.5970286863272084, 0.7463033642250679,
-     0.36058748047425115, 0.8062424921759223, 0.12144349498092544, 0.32591718458453733, 0.06568250048405877),
-    # seed 0 case 700, epsilon 0.000697
-    (0.2555022104729028, 0.969222082248947, 0.8853754894048923, 0.8232087703012142, 0.19398616134102276,
-     0.11951152601632642, 0.623269546171531, 0.20708136104516683, 0.6256544070633765, 0.1286094528026389),
-    # seed 0 case 952, epsilon 0.148
-    (0.9600296219530348, 0.6739133770432839, 0.5669531270327358, 0.9612113837460762, 0.23629035835161283,
-     0.43501964109177094, 0.5583126611575921, 0.3192718797913453, 0.2745262536106494, 0.3331865099698934),
+    # seed 0 case 275, epsilon 0.0109
+    (0.6166109563999285, 0.2812825089587394, 0.4887054580679099, 0.8410212909767735, 0.09052976517293365,
+     0.5712263203951307, 0.8282301496129323, 0.020728599419055138, 0.7154605262672716, 0.20183848910978153),
+    # seed 2 case 1054, epsilon 0.0544
+    (0.8287482577703433, 0.4610314854173512, 0.2039402447505997, 0.7001341237150265, 0.3968949027397436,
+     0.6738816991746837, 0.0031979422062800023, 0.04379702280110054, 0.23506952604344888, 0.8305748690510188),
 ]
 
 
@@ -89,7 +90,7 @@ def _acceptable(result):
     assert result.outcome.acceptable, (result.outcome, result.detail, result.unit)
 
 
-@_solves(15)
+@_solves(12)
 @given(u=hs.unit_points)
 @example(u=(0.5,) * 10).via("the centre of the input space")
 @example(u=(1.0,) * 10).via("the largest epsilon, longest chord, tensile branch")
@@ -111,7 +112,7 @@ def test_campaign_regressions(u):
 
 
 @pytest.mark.xfail(strict=True, reason="asymptotic: max|R_num - R_asy| exceeds diagnostics.error_estimate "
-                                        "(by 1.15x - 4x) for near-taut chords; the estimate is documented as an "
+                                        "(by 1.15x - 12.6x) for near-taut chords; the estimate is documented as an "
                                         "upper bound")
 @pytest.mark.parametrize("u", ASYMPTOTIC_BEYOND_ESTIMATE)
 def test_asymptotic_error_within_estimate_regressions(u):
