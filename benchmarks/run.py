@@ -8,7 +8,7 @@ For the paper's Figure 2 case and the near-catenary case (Figures 4-5) at each e
   default initial guess), after a warm-up call, with :func:`time.perf_counter`.
 * baseline (:mod:`baseline_scipy`): both strategies, continuation in epsilon and a start from the
   asymptotic composite, each under a wall-time limit; the faster converged one counts.  A strategy that
-  failed at a larger epsilon of the same case is not tried again at smaller epsilon.
+  ran out of time at a larger epsilon of the same case is not tried again at smaller epsilon.
 * achieved accuracy: max over a check grid resolving both clamp layers of |R - R_ref| (and |C - C_ref|,
   |Tw - Tw_ref|), where R_ref is heavyrod at tol 1e-10 (6 Gauss stages), cross-checked against heavyrod
   at tol 1e-10 with 4 Gauss stages (another mesh and order) and, within its time
@@ -26,6 +26,7 @@ import math
 import os
 import platform
 import signal
+import subprocess
 import sys
 import time
 import tracemalloc
@@ -152,7 +153,8 @@ def bench_baseline(problem: RodProblem, ref, strategies, limit: float, repeats: 
             out[name] = {"status": "TIME_LIMIT", "seconds": time.perf_counter() - start,
                          "message": f"not converged within {limit:g} s"}
             continue
-        entry = {"status": sol.status.name, "seconds": seconds, "n_nodes": sol.diagnostics.n_nodes,
+        entry = {"status": sol.status.name, "seconds": seconds, "solve_seconds": sol.diagnostics.solve_seconds,
+                 "n_nodes": sol.diagnostics.n_nodes,
                  "notes": list(sol.diagnostics.notes)}
         if sol.converged:
             entry["accuracy"] = accuracy(sol, ref)
@@ -162,15 +164,36 @@ def bench_baseline(problem: RodProblem, ref, strategies, limit: float, repeats: 
     return {"strategies": out, "best": best, "seconds": good[best]["seconds"] if best else None}
 
 
-def peak_memory(problem: RodProblem) -> dict:
-    """Peak traced allocation of one heavyrod solve (tracemalloc) and the process's max RSS."""
+# VmHWM (peak RSS of this address space) rather than ru_maxrss, which Linux carries over exec from the
+# (large) parent process
+_RSS_SCRIPT = """
+import sys, warnings
+sys.path.insert(0, {here!r})
+warnings.simplefilter("ignore")
+import run
+
+def hwm():
+    return next(int(l.split()[1]) for l in open("/proc/self/status") if l.startswith("VmHWM:"))
+
+run.numeric_solve(run.CASES[{case!r}]({eps!r}))            # warm-up: imports, caches
+before = hwm()
+run.numeric_solve(run.CASES[{case!r}]({eps!r} * 1.01))
+print(before, hwm())
+"""
+
+
+def peak_memory(case: str, eps: float) -> dict:
+    """Peak traced allocation of one heavyrod solve (tracemalloc, in this process), and the peak RSS
+    of a fresh interpreter and its growth over one solve after a warm-up solve (Linux /proc)."""
     tracemalloc.start()
-    numeric_solve(problem)
+    numeric_solve(CASES[case](eps))
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    import resource
-    return {"epsilon": problem.epsilon, "tracemalloc_peak_MiB": peak / 2**20,
-            "process_max_rss_MiB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+    script = _RSS_SCRIPT.format(here=str(Path(__file__).parent), case=case, eps=eps)
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
+    before, after = (int(v) / 1024 for v in done.stdout.split())
+    return {"epsilon": eps, "tracemalloc_peak_MiB": peak / 2**20, "fresh_process_max_rss_MiB": after,
+            "max_rss_growth_over_one_solve_MiB": after - before}
 
 
 def bench_asymptotic(problems, n_points: int = 1_000_000, repeats: int = 5) -> dict:
@@ -257,18 +280,20 @@ def main(argv=None) -> int:
             h = bench_heavyrod(problem, sol_ref, repeats)
             strategies = [k for k in BASELINE_STRATEGIES if k not in failed]
             b = bench_baseline(problem, sol_ref, strategies, limit, repeats)
-            failed |= {k for k, v in b["strategies"].items() if v["status"] != "SUCCESS"}
+            failed |= {k for k, v in b["strategies"].items() if v["status"] == "TIME_LIMIT"}
             b["not_tried"] = sorted(set(BASELINE_STRATEGIES) - set(strategies))
             rows.append({"case": case, "epsilon": eps, "heavyrod": h, "baseline": b})
             print(table(rows[-1:]).splitlines()[-1], flush=True)
 
     smallest = min(epsilons)
-    memory = {case: peak_memory(make(smallest)) for case, make in CASES.items()}
+    memory = {case: peak_memory(case, smallest) for case in CASES}
     asym = bench_asymptotic({case: make(1e-3) for case, make in CASES.items()})
     print()
     print(table(rows))
     for case, m in memory.items():
-        print(f"peak memory, {case} at eps = {smallest:g}: {m['tracemalloc_peak_MiB']:.1f} MiB (tracemalloc)")
+        print(f"peak memory, {case} at eps = {smallest:g}: {m['tracemalloc_peak_MiB']:.1f} MiB (tracemalloc); "
+              f"fresh process max RSS {m['fresh_process_max_rss_MiB']:.0f} MiB "
+              f"(+{m['max_rss_growth_over_one_solve_MiB']:.1f} MiB over one solve)")
     for case, a in asym.items():
         print(f"asymptotic {case}: construction {1e3 * a['construction_seconds']:.3f} ms, "
               f"{a['points_per_second']['nu=0']:.3g} points/s (R), {a['points_per_second']['nu=1']:.3g} (R')")
