@@ -44,7 +44,7 @@ BAD_SOLVE_VALUES = {
     "--branch": ["tense", "", "TENSILE", "tensile ", "0"],
     "--method": ["newton", "", "NUMERIC", "asymptotic ", "auto"],
     "--points": ["1", "0", "-5", "1.5", "abc", "1e3", ""],
-    "--tol": _NOT_A_FLOAT + ["0", "1", "-1e-8", "2"],
+    "--tol": _NOT_A_FLOAT + ["0", "1", "-1e-8", "2", "1e-300", "1e-15"],
     "--max-nodes": ["0", "1", "-3", "abc", "1.5", ""],
 }
 BAD_ENDS = [["1", "0", "0"], ["0.8", "0.8", "0"], ["nan", "0.2", "0.1"], ["0.75", "inf", "0.1"],

@@ -163,6 +163,7 @@ def test_failed_solution_evaluation_raises_a_typed_error_or_is_finite():
 
 
 @pytest.mark.parametrize("option, value", [("tol", 0.0), ("tol", -1.0), ("tol", math.nan), ("tol", "1e-8"),
+                                           ("tol", 1e-300),
                                            ("max_nodes", 0), ("max_nodes", 2.5), ("max_nodes", "many"),
                                            ("max_iterations", -1), ("initial_guess", "magic"),
                                            ("no_such_option", 1)])

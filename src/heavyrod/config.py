@@ -231,8 +231,8 @@ def _solver_table(s: Any) -> dict:
     options: dict[str, Any] = {"method": method, "points": points, "solver": {}}
     if "tol" in s:
         tol = _real("solver.tol", s["tol"])
-        if not 0.0 < tol < 1.0:
-            raise InputError("solver.tol", s["tol"], "a number in (0, 1)")
+        if not 1e-14 <= tol < 1.0:
+            raise InputError("solver.tol", s["tol"], "a number in [1e-14, 1) (the numerical solver's range)")
         options["solver"]["tol"] = tol
     if "max_nodes" in s:
         options["solver"]["max_nodes"] = _integer("solver.max_nodes", s["max_nodes"], 3)

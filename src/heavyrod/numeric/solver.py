@@ -80,8 +80,10 @@ def solve(problem: RodProblem, *, tol: float = 1e-8, max_nodes: int = 20000,
 
 # -- helpers ---------------------------------------------------------------------------------------
 def _validate(tol, max_nodes, stages, max_iterations, initial_guess):
-    if not (isinstance(tol, (int, float)) and math.isfinite(tol) and 0 < tol < 1):
-        raise InputError("tol", tol, "a number in (0, 1)")
+    # below ~1e-14 no double-precision error estimate can meet tol: the mesh refinement then asks for
+    # astronomically many nodes (tol = 1e-300 ran for minutes instead of failing or erroring)
+    if not (isinstance(tol, (int, float)) and math.isfinite(tol) and 1e-14 <= tol < 1):
+        raise InputError("tol", tol, "a number in [1e-14, 1)")
     if not (isinstance(max_nodes, (int, np.integer)) and max_nodes >= 3):
         raise InputError("max_nodes", max_nodes, "an integer >= 3")
     if not (isinstance(stages, (int, np.integer)) and 1 <= stages <= 10):
