@@ -129,3 +129,12 @@ def test_any_single_value_reaches_the_solver_or_is_an_input_error_naming_a_key(e
     mapping.setdefault(table, {})[key] = data.draw(_VALUES, label=f"{table}.{key}")
     mapping["seabed"] = {"model": model}
     assert _outcome(mapping) in ("reached", "input error")
+
+
+def test_unreachable_tolerance_is_an_input_error_naming_the_key(no_solver):
+    """Regression (fixed in lay/case.py and numeric/solver.py): analysis.tol = 1e-300 passed and the
+    numerical solver's mesh refinement ran for minutes."""
+    mapping = _with(PIPE, "analysis", "tol", 1e-300)
+    with pytest.raises(heavyrod.InputError) as info:
+        analyse(LayCase.from_mapping(mapping))
+    assert info.value.parameter == "analysis.tol"

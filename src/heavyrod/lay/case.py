@@ -173,7 +173,8 @@ class AnalysisOptions:
         if isinstance(self.points, bool) or not isinstance(self.points, int) or not 2 <= self.points <= 100_000:
             raise InputError("analysis.points", self.points, "an integer in [2, 100000]")
         if self.tol is not None:
-            _check("analysis.tol", self.tol, "a tolerance in (0, 1)", lambda v: 0 < v < 1)
+            _check("analysis.tol", self.tol, "a tolerance in [1e-14, 1) (the numerical solver's range)",
+                   lambda v: 1e-14 <= v < 1)
         if self.max_nodes is not None and (isinstance(self.max_nodes, bool) or not isinstance(self.max_nodes, int)
                                            or self.max_nodes < 2):
             raise InputError("analysis.max_nodes", self.max_nodes, "an integer >= 2")
