@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["effective_tension", "tension", "bending_moment", "shear_force", "shear_force_balance",
-           "equilibrium_residual"]
+           "equilibrium_residual", "residual_from_derivatives"]
 
 _J = np.array([0.0, 1.0, 0.0])
 
@@ -57,4 +57,16 @@ def shear_force_balance(sol, s) -> np.ndarray:
 
 def equilibrium_residual(sol, s) -> np.ndarray:
     """Left-hand side of Eq. (13); zero for an exact solution.  Equals shear_force - shear_force_balance."""
-    return shear_force(sol, s) - shear_force_balance(sol, s)
+    s = _s(s)
+    return residual_from_derivatives(sol, s, *sol.derivatives(s, (1, 2, 3)))
+
+
+def residual_from_derivatives(sol, s, t, u, v) -> np.ndarray:
+    """Eq. (13) from t = R', u = R'', v = R^(3) (shape (3, m)) at s (shape (m,)): Eq. (11) minus Eq. (10)."""
+    p = sol.problem
+    C = np.asarray(sol.C)
+    tau = 2.0 * np.pi * p.kappa * sol.total_twist
+    V11 = p.epsilon**2 * (tau * np.cross(t, u, axis=0) - v - t * np.sum(u * u, axis=0))
+    Te = s * t[1] - C @ t
+    V10 = -Te * t + s * _J[:, None] - C[:, None]
+    return V11 - V10

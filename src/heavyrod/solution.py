@@ -124,6 +124,10 @@ class RodSolution(abc.ABC):
         nu = 0 position, 1 tangent R', 2 R'' (curvature vector t'), 3 R'''.
         """
 
+    def derivatives(self, s, orders=(0, 1, 2, 3)) -> tuple[np.ndarray, ...]:
+        """``tuple(self.derivative(s, nu) for nu in orders)``; a subclass may share work between orders."""
+        return tuple(self.derivative(s, nu) for nu in orders)
+
     # -- shared interface -------------------------------------------------------------------------
     def __call__(self, s, nu: int = 0) -> np.ndarray:
         return self.derivative(s, nu)
@@ -172,7 +176,7 @@ class RodSolution(abc.ABC):
         s = np.atleast_1d(np.asarray(s, float))
         theta, psi = angles_from_tangent(self.derivative(s, 1))
         phi = 2 * np.pi * self.total_twist * s + layer_quadrature(
-            lambda x: twist_rate_geometric(self.derivative(x, 1), self.derivative(x, 2)),
+            lambda x: twist_rate_geometric(*self.derivatives(x, (1, 2))),
             self.problem.epsilon, upper=s)
         return theta, psi, phi
 
@@ -246,8 +250,8 @@ def check_solution(solution: RodSolution, n: int = 2001) -> Checks:
     """Compute :class:`Checks` for any solution from its derivatives alone."""
     p = solution.problem
     s = sample_grid(p.epsilon, n)
-    res = forces.equilibrium_residual(solution, s)
-    t = solution.derivative(s, 1)
+    t, u, v = solution.derivatives(s, (1, 2, 3))
+    res = forces.residual_from_derivatives(solution, s, t, u, v)
     ends = np.array([0.0, 1.0])
     R_end, t_end = solution.derivative(ends, 0), solution.derivative(ends, 1)
     bc = max(np.linalg.norm(R_end[:, 0] - p.A0), np.linalg.norm(t_end[:, 0] - p.B0),

@@ -205,3 +205,11 @@ class RodSystem:
         if nu == 3:
             return sol(s, 1, _W) / eps
         raise ValueError(f"nu must be 0, 1, 2 or 3, got {nu}")
+
+    def derivative_from_state(self, y, sol, s, nu: int) -> np.ndarray:
+        """As :meth:`derivative`, with the state rows 0:9 at s already evaluated in ``y`` (shape (9, m))."""
+        if nu == 3:
+            return sol(s, 1, _W) / self.problem.epsilon
+        if nu not in (0, 1, 2):
+            raise ValueError(f"nu must be 0, 1, 2 or 3, got {nu}")
+        return y[(_R, _T, _W)[nu]] / (self.problem.epsilon if nu == 2 else 1.0)

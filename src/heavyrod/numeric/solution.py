@@ -49,6 +49,16 @@ class NumericSolution(RodSolution):
         out = self.system.derivative(self.result.sol, np.atleast_1d(np.asarray(s, float)), nu)
         return out[:, 0] if scalar else out
 
+    def derivatives(self, s, orders=(0, 1, 2, 3)) -> tuple[np.ndarray, ...]:
+        """R^(nu) for each nu in ``orders`` from one evaluation of the collocation polynomial (and of its
+        derivative when nu = 3 is asked for); each of shape (3, m), or (3,) for a scalar s."""
+        scalar = np.ndim(s) == 0
+        self._require_shape()
+        s = np.atleast_1d(np.asarray(s, float))
+        y = self.result.sol(s, 0, slice(0, 9)) if any(nu < 3 for nu in orders) else None
+        out = tuple(self.system.derivative_from_state(y, self.result.sol, s, nu) for nu in orders)
+        return tuple(o[:, 0] for o in out) if scalar else out
+
     def _require_shape(self):
         if self.result.sol is None:
             raise ConvergenceError(f"this failed solve produced no shape to evaluate: {self.message}", self)
