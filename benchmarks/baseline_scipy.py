@@ -49,7 +49,8 @@ from heavyrod import Diagnostics, InputError, RodProblem, RodSolution, Specified
 from heavyrod.solution import check_solution
 
 __all__ = ["rhs", "rhs_jacobian", "boundary_residual", "boundary_jacobian", "BaselineSolution",
-           "graded_mesh", "solve_from_guess", "solve_by_continuation", "solve_from_asymptotic",
+           "graded_mesh", "asymptotic_guess", "solve_from_guess", "solve_by_continuation",
+           "solve_from_asymptotic",
            "N_STATES", "N_PARAMETERS"]
 
 N_STATES = 10

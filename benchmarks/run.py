@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import json
 import math
 import os
 import platform
@@ -106,7 +105,10 @@ def position_error(sol, ref) -> float:
     return float(np.max(np.linalg.norm(sol.derivative(s, 0) - ref.derivative(s, 0), axis=0)))
 
 
-def accuracy(sol, ref) -> dict:
+def accuracy(sol, ref) -> dict | None:
+    """Errors of ``sol`` against the reference ``ref``; None when the reference itself failed."""
+    if not ref.converged:
+        return None
     return {"position": position_error(sol, ref), "C": float(np.max(np.abs(sol.C - ref.C))),
             "total_twist": abs(sol.total_twist - ref.total_twist)}
 
@@ -238,7 +240,7 @@ def table(rows) -> str:
         h, b = r["heavyrod"], r["baseline"]
         if b["seconds"] is not None:
             btime, ratio = f"{b['seconds']:.3f} ({b['best'][:4]})", b["seconds"] / h["seconds"]
-            berr = b["strategies"][b["best"]]["accuracy"]["position"]
+            berr = (b["strategies"][b["best"]]["accuracy"] or {}).get("position")
         else:
             btime, ratio, berr = "failed", None, None
         herr = h["accuracy"]["position"] if h["accuracy"] else None
@@ -271,16 +273,16 @@ def main(argv=None) -> int:
 
     rows, references = [], {}
     for case, make in CASES.items():
-        failed: set[str] = set()
+        out_of_time: set[str] = set()
         for eps in epsilons:
             problem = make(eps)
             ref = reference(problem, limit if eps >= 0.01 and not args.quick else None)
             sol_ref = ref.pop("solution")
             references[f"{case}@{eps:g}"] = ref
             h = bench_heavyrod(problem, sol_ref, repeats)
-            strategies = [k for k in BASELINE_STRATEGIES if k not in failed]
+            strategies = [k for k in BASELINE_STRATEGIES if k not in out_of_time]
             b = bench_baseline(problem, sol_ref, strategies, limit, repeats)
-            failed |= {k for k, v in b["strategies"].items() if v["status"] == "TIME_LIMIT"}
+            out_of_time |= {k for k, v in b["strategies"].items() if v["status"] == "TIME_LIMIT"}
             b["not_tried"] = sorted(set(BASELINE_STRATEGIES) - set(strategies))
             rows.append({"case": case, "epsilon": eps, "heavyrod": h, "baseline": b})
             print(table(rows[-1:]).splitlines()[-1], flush=True)
