@@ -13,7 +13,8 @@ into one of the :class:`Outcome` classes -- the property of issue 7 is that only
 * NaN leak: marked converged, but a non-finite number in C, Tw, Q, R, R', R'', the forces or the checks;
 * silent wrong answer: marked converged and finite, but the independent checks fail;
 * typed error: a heavyrod error raised for a feasible problem (the solvers report, they do not throw);
-* unexpected exception: anything else (a traceback), or a case that exceeded its time limit (timeout).
+* unexpected exception: anything else (a traceback), or a worker process that died;
+* timeout: the case ran longer than its time limit (no answer at all, which is not acceptable either).
 
 For the asymptotic solution (``--method asymptotic``, :func:`assess_asymptotic`) the property is
 issue 7's: where it succeeds without a :class:`~heavyrod.errors.ValidityWarning` and epsilon <=
@@ -136,6 +137,7 @@ class Outcome(str, enum.Enum):
     SILENT_WRONG = "silent wrong answer"
     TYPED_ERROR = "typed error"
     UNEXPECTED = "unexpected exception"
+    TIMEOUT = "timeout"
 
     @property
     def acceptable(self) -> bool:
@@ -280,7 +282,7 @@ def run_case(problem: RodProblem, method: str = "numeric", *, index: int = -1, u
                     sol = solve(problem, method=method, **options)
                     outcome, detail, badness = assess(sol)
         except _Timeout:
-            outcome, detail, badness = Outcome.UNEXPECTED, f"timeout after {timeout:g} s", math.inf
+            outcome, detail, badness = Outcome.TIMEOUT, f"timeout after {timeout:g} s", math.inf
         except HeavyrodError as exc:
             outcome, detail, badness = Outcome.TYPED_ERROR, f"{type(exc).__name__}: {exc}", math.inf
         except Exception as exc:  # the point of the campaign: record, never crash
@@ -289,7 +291,7 @@ def run_case(problem: RodProblem, method: str = "numeric", *, index: int = -1, u
             detail = f"{type(exc).__name__}: {exc} (at {tb.filename}:{tb.lineno})"
             if timeout and time.perf_counter() - t0 >= timeout:
                 # the alarm fired inside compiled (numba) code, which re-raises it as a SystemError
-                detail = f"timeout after {timeout:g} s (surfaced as {detail})"
+                outcome, detail = Outcome.TIMEOUT, f"timeout after {timeout:g} s (surfaced as {detail})"
             badness = math.inf
     names = tuple(sorted({w.category.__name__ for w in caught}))
     return CaseResult(index=index, unit=tuple(float(x) for x in unit), method=method, outcome=outcome,
@@ -403,7 +405,8 @@ def _worker_loop(slot: int, tasks, results) -> None:
 
 def _timed_out(job: tuple, seconds: float, why: str) -> CaseResult:
     index, unit, method, _, _ = job
-    return CaseResult(index=index, unit=tuple(unit), method=method, outcome=Outcome.UNEXPECTED, detail=why,
+    outcome = Outcome.TIMEOUT if why.startswith("timeout") else Outcome.UNEXPECTED
+    return CaseResult(index=index, unit=tuple(unit), method=method, outcome=outcome, detail=why,
                       seconds=seconds, epsilon=problem_from_unit(unit).epsilon, badness=math.inf)
 
 
@@ -510,6 +513,11 @@ def summary_from_records(path: str, *, planned: int, seed: int, workers: int = 1
         for line in fh:
             r = json.loads(line)
             badness = math.inf if r["badness"] is None else r["badness"]
+            # records written before Outcome.TIMEOUT existed: a timeout, or the alarm surfacing from
+            # numba code as a SystemError after the 60 s limit, was an "unexpected exception"
+            legacy = r["detail"].startswith("timeout") or ("CPUDispatcher" in r["detail"] and r["seconds"] >= 60)
+            if r["outcome"] == Outcome.UNEXPECTED.value and legacy:
+                r["outcome"] = Outcome.TIMEOUT.value
             results.append(CaseResult(index=r["index"], unit=tuple(r["unit"]), method=r["method"],
                                       outcome=Outcome(r["outcome"]), detail=r["detail"], seconds=r["seconds"],
                                       epsilon=r["epsilon"], badness=badness, warnings=tuple(r["warnings"])))
