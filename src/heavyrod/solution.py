@@ -239,7 +239,7 @@ def layer_quadrature(f, epsilon: float, upper=1.0) -> np.ndarray:
     graded into both clamp layers and bisected adaptively where ``f`` is sharply peaked.  ``f`` maps an
     array of s (shape (m,)) to values of shape (m,).  Returns shape of ``upper``."""
     upper = np.asarray(upper, float)
-    edges = sample_grid(epsilon, n=257, n_layer=80, layer_width=80.0)
+    edges = sample_grid(epsilon, n=129, n_layer=48, layer_width=80.0)
     edges = np.unique(np.concatenate([edges, upper.ravel()]))
     panel = _adaptive_panels(f, edges[:-1], edges[1:])
     cumulative = np.concatenate([[0.0], np.cumsum(panel)])
