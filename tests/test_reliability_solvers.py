@@ -133,6 +133,14 @@ def test_numeric_finishes_within_a_minute_regressions(u):
         pytest.fail("the numerical solve ran for more than 60 s")
 
 
+@pytest.mark.xfail(strict=True, reason="numeric: marked converged (tol 1e-8) with | |R'| - 1 | = 1.24e-7 > the "
+                                        "campaign bound 1e-7 at epsilon = 1.06e-4 (seed 2 case 4103)")
+def test_numeric_unit_tangent_regression():
+    u = (0.00712290737006438, 0.1200545337161365, 0.5022207117888504, 0.49423266356869255, 0.915057936202839,
+         0.6155634966905698, 0.8650719740464097, 0.3680346298024395, 0.7701346293134449, 0.4010118863818902)
+    _acceptable(run_case(problem_from_unit(u), "numeric", unit=u, timeout=TIMEOUT))
+
+
 @pytest.mark.slow
 def test_numeric_corner_of_the_input_space():
     """The smallest epsilon, shortest chord and the compressive branch: a clean failure after ~50 s of
