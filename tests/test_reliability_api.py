@@ -37,7 +37,7 @@ def _raises_naming(parameter, build):
 def test_each_bad_field_raises_input_error_naming_it(field, data):
     bad = {"epsilon": hs.bad_epsilon, "kappa": hs.bad_positive, "sigma": hs.bad_sigma, "end": hs.bad_end,
            "end_tangent": hs.bad_unit_vector, "start": hs.bad_vector, "start_tangent": hs.bad_unit_vector,
-           "depth": hs.bad_scalar}[field]
+           "depth": hs.bad_scalar.filter(lambda v: v is not None)}[field]  # depth=None: D = a2 (valid)
     value = data.draw(bad, label=field)
     _raises_naming(field, lambda: RodProblem(**{**VALID, field: value}))
 
