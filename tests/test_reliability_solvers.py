@@ -111,9 +111,6 @@ def test_campaign_regressions(u):
     assert result.outcome is Outcome.CONVERGED, result.detail
 
 
-@pytest.mark.xfail(strict=True, reason="asymptotic: max|R_num - R_asy| exceeds diagnostics.error_estimate "
-                                        "(by 1.15x - 12.6x) for near-taut chords; the estimate is documented as an "
-                                        "upper bound")
 @pytest.mark.parametrize("u", ASYMPTOTIC_BEYOND_ESTIMATE)
 def test_asymptotic_error_within_estimate_regressions(u):
     _acceptable(run_case(problem_from_unit(u), "asymptotic", unit=u, timeout=TIMEOUT))

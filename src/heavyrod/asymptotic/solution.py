@@ -266,15 +266,27 @@ class AsymptoticSolution(RodSolution):
         largest curvature of the outer catenary, W_min its smallest tension, |C1|/W_min a bound on
         |R1'| (Eq. 18), and kappa_max/W_min the size of the outer O(eps^2) term where the catenary is
         sharply curved (the bending term eps^2 R0^(4)/T integrated twice over the radius of curvature).
-        Calibrated against the numerical solution (docs/asymptotics.md): it exceeded the actual error
-        in every case tried.
+        A layer term ``6 (1 + |tau|) sum_ends sin(turn/2)/T_end^3`` (tau = 2 pi kappa Tw, turn the angle
+        through which a clamp layer turns the tangent, T_end = |C0| and |j - C0| the layer tensions)
+        covers the neglected O(eps) inner terms (Eq. 22_2, twist included), which dominate for layers
+        that turn the tangent nearly back on itself at a low end tension (docs/reliability.md: up to
+        12.6x beyond the first two terms alone).  Calibrated against the numerical solution
+        (docs/asymptotics.md, docs/reliability.md).
         """
         outer = self.outer_expansion
         if outer is None:
             return None
         kappa, W = outer.curvature_max, outer.W_min
         scale = 6.0 * (1.0 + kappa) + 3.0 * float(np.linalg.norm(outer.C1)) / W + kappa / W
-        return self.epsilon**2 * scale
+        p = self.problem
+        t_outer = outer.R0(np.array([0.0, 1.0]), 1)
+        tau = 2.0 * math.pi * p.kappa * self.total_twist
+        layer = 0.0
+        for B, t, T in ((p.B0, t_outer[:, 0], np.linalg.norm(self._C0)),
+                        (p.B1, t_outer[:, 1], np.linalg.norm(np.array([0.0, 1.0, 0.0]) - self._C0))):
+            turn = math.acos(float(np.clip(B @ t, -1.0, 1.0)))
+            layer += math.sin(0.5 * turn) / T**3
+        return self.epsilon**2 * (scale + 6.0 * (1.0 + abs(tau)) * layer)
 
     @cached_property
     def diagnostics(self) -> Diagnostics:
