@@ -73,8 +73,9 @@ ASYMPTOTIC_BEYOND_ESTIMATE = [
      0.14070606297065458, 0.05315448953986257, 0.9556849551739265, 0.8951189823377163, 0.5674153556958573),
 ]
 
-# Campaign finds, open: the numerical solve runs for more than a minute (80 s and more on the final code;
-# inside the compiled condensation of collocation._newton_correction) -- numeric owner.  Three earlier
+# Campaign finds: the numerical solve ran for more than a minute (80 s and more; failing intermediate
+# continuation steps refined to 20,000-node meshes).  Fixed by a 5,000-node budget for intermediate
+# continuation steps: 5 s (CONTINUATION_FAILED) and 23 s (MAX_NODES) on this machine.  Three earlier
 # ones (seed 0 cases 687, 700, 952: up to ~9 min) finish in 4-43 s since the owner's later commits.
 NUMERIC_HANGS = [
     # seed 0 case 275, epsilon 0.0109
@@ -117,7 +118,6 @@ def test_asymptotic_error_within_estimate_regressions(u):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="numeric: solve runs for minutes on these problems (timeouts in the campaign)")
 @pytest.mark.parametrize("u", NUMERIC_HANGS)
 def test_numeric_finishes_within_a_minute_regressions(u):
     import subprocess

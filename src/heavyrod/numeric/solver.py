@@ -28,6 +28,7 @@ __all__ = ["solve", "branch_of", "CONTINUATION_START"]
 
 CONTINUATION_START = 0.3       # epsilon where the Hermite guess starts the continuation
 _CONTINUATION_TOL = 1e-5       # accuracy of the intermediate continuation steps
+_CONTINUATION_NODES = 5_000  # node budget of an intermediate continuation step: a failing step fails fast
 _NEWTON_FAILURES = (Status.MAX_ITERATIONS, Status.SINGULAR, Status.NOT_FINITE)   # continuation may help
 _CHECK_POINTS = 1001           # uniform check points (plus the 2 x 400 graded into the clamp layers)
 _CHECK_FACTOR = 1e3            # a check this many times the tolerance is a failure (CHECK_FAILED) ...
@@ -145,7 +146,8 @@ def _continuation(problem: RodProblem, notes: list[str], **options):
     Returns the CollocationResult at eps, or the last one reached with Status.CONTINUATION_FAILED."""
     eps_target = problem.epsilon
     eps0 = max(eps_target, CONTINUATION_START)
-    loose = dict(options, tol=max(options["tol"], _CONTINUATION_TOL))
+    loose = dict(options, tol=max(options["tol"], _CONTINUATION_TOL),
+                 max_nodes=min(options["max_nodes"], _CONTINUATION_NODES))
     first_problem = dataclasses.replace(problem, epsilon=eps0)
     first_options = options if eps0 == eps_target else loose
     first = _collocate_twist_safe(first_problem, hermite_guess(first_problem), notes, **first_options)
