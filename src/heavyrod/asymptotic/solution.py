@@ -8,6 +8,7 @@ Eqs. 35/39), C1 and R1 (Eqs. 43_2, 44_2, 19) in closed form (well under a millis
 from __future__ import annotations
 
 import math
+import time
 import warnings
 from functools import cached_property
 
@@ -93,6 +94,7 @@ class AsymptoticSolution(RodSolution):
         self.status = status
         self.reason = reason
         self._notes = notes
+        self.solve_seconds = 0.0  # set by solve(): construction of C0, C1 and the layer constants
 
     # -- constants ----------------------------------------------------------------------------------
     @property
@@ -296,7 +298,8 @@ class AsymptoticSolution(RodSolution):
                             twist_residual=None, n_points=0)
         else:
             checks = check_solution(self)
-        return Diagnostics(checks=checks, error_estimate=self.error_estimate, notes=self._notes)
+        return Diagnostics(checks=checks, error_estimate=self.error_estimate, solve_seconds=self.solve_seconds,
+                           notes=self._notes)
 
 
 def solve(problem: RodProblem, *, warn: bool = True, **options) -> AsymptoticSolution:
@@ -312,6 +315,13 @@ def solve(problem: RodProblem, *, warn: bool = True, **options) -> AsymptoticSol
     (rotation condition) and the compressive branch; returns ``Status.NO_SOLUTION``
     when C0 or the layer constants do not exist (never NaN).
     """
+    start = time.perf_counter()
+    solution = _solve(problem, warn=warn, **options)
+    solution.solve_seconds = time.perf_counter() - start
+    return solution
+
+
+def _solve(problem: RodProblem, *, warn: bool, **options) -> AsymptoticSolution:
     if not isinstance(problem, RodProblem):
         raise InputError("problem", problem, "a heavyrod.RodProblem")
     for name, value in options.items():
