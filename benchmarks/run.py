@@ -24,7 +24,6 @@ import contextlib
 import math
 import os
 import platform
-import signal
 import subprocess
 import sys
 import time
@@ -40,6 +39,7 @@ import heavyrod
 import heavyrod.io
 from heavyrod import RodProblem, ValidityWarning
 from heavyrod.asymptotic import solve as asymptotic_solve
+from heavyrod.campaign import TimeLimitExceeded, time_limit
 from heavyrod.numeric import solve as numeric_solve
 from heavyrod.solution import sample_grid
 
@@ -64,29 +64,6 @@ CASES = {"figure2": figure2, "near_catenary": near_catenary}
 
 
 # -- timing helpers ---------------------------------------------------------------------------------
-class TimeLimitExceeded(Exception):
-    pass
-
-
-@contextlib.contextmanager
-def time_limit(seconds: float | None):
-    """Interrupt the block with :class:`TimeLimitExceeded` after ``seconds`` of wall time (SIGALRM)."""
-    if not seconds:
-        yield
-        return
-
-    def handler(signum, frame):
-        raise TimeLimitExceeded
-
-    previous = signal.signal(signal.SIGALRM, handler)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
-
-
 def best_of(fn, repeats: int, long_call: float = 5.0):
     """(best wall time [s], last result) of ``repeats`` calls; one call only if it takes > long_call."""
     best, result = math.inf, None

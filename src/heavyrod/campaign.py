@@ -61,7 +61,7 @@ from .solution import RodSolution, check_solution, sample_grid
 
 __all__ = ["N_COORDINATES", "EPSILON_RANGE", "REACH_RANGE", "THETA_MAX", "TWIST_MAX", "CHECK_TOLERANCES",
            "AGREEMENT_EPSILON", "Outcome", "CaseResult", "problem_from_unit", "sample_units", "assess",
-           "assess_asymptotic", "run_case",
+           "assess_asymptotic", "run_case", "TimeLimitExceeded", "time_limit",
            "CampaignSummary", "run_campaign", "summary_from_records", "write_section", "main"]
 
 # -- the feasible input space -------------------------------------------------------------------------
@@ -204,18 +204,20 @@ def assess(sol: RodSolution) -> tuple[Outcome, str, float]:
     return Outcome.CONVERGED, detail, ratios[worst]
 
 
-class _Timeout(BaseException):
+class TimeLimitExceeded(BaseException):
     """Raised by the alarm handler; a BaseException so that no ``except Exception`` in a solver eats it."""
 
 
 @contextlib.contextmanager
-def _time_limit(seconds: float | None):
+def time_limit(seconds: float | None):
+    """Interrupt the block with :class:`TimeLimitExceeded` after ``seconds`` of wall time (SIGALRM; no
+    limit for ``seconds`` None/0 or where SIGALRM does not exist).  Main thread only."""
     if not seconds or not hasattr(signal, "setitimer"):
         yield
         return
 
     def _raise(signum, frame):
-        raise _Timeout
+        raise TimeLimitExceeded
 
     previous = signal.signal(signal.SIGALRM, _raise)
     signal.setitimer(signal.ITIMER_REAL, seconds)
@@ -274,14 +276,14 @@ def run_case(problem: RodProblem, method: str = "numeric", *, index: int = -1, u
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            with _time_limit(timeout):
+            with time_limit(timeout):
                 if method == "asymptotic":
                     outcome, detail, badness = assess_asymptotic(
                         problem, lambda: any(issubclass(w.category, ValidityWarning) for w in caught), **options)
                 else:
                     sol = solve(problem, method=method, **options)
                     outcome, detail, badness = assess(sol)
-        except _Timeout:
+        except TimeLimitExceeded:
             outcome, detail, badness = Outcome.TIMEOUT, f"timeout after {timeout:g} s", math.inf
         except HeavyrodError as exc:
             outcome, detail, badness = Outcome.TYPED_ERROR, f"{type(exc).__name__}: {exc}", math.inf
