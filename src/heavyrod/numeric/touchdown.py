@@ -43,6 +43,7 @@ from ..errors import ConvergenceError, InputError, ValidityWarning
 from ..solution import Checks, Diagnostics, RodSolution, Status, check_solution
 from ..touchdown import TouchdownProblem, TouchdownQuantities
 from .collocation import CollocationResult, solve_collocation
+from .formulation import _cross, _skew
 from .mesh import graded_mesh
 
 __all__ = ["TouchdownSystem", "TouchdownChecks", "TouchdownSolution", "solve_touchdown"]
@@ -54,16 +55,6 @@ _EPS_START = 0.05       # continuation start when the direct solve fails
 _EPS_LATERAL = 1e-3     # out-of-plane continuation at epsilon >= this, then continuation in epsilon
 _CONTINUATION_NODES = 5_000   # node budget and tolerance of an intermediate continuation step: a
 _CONTINUATION_TOL = 1e-6      # failing step fails fast; only the last step is solved to ``tol``
-
-
-def _cross(a, b):
-    return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-
-
-def _skew(a):
-    """[a]x, shape (3, 3, m): [a]x b = a x b."""
-    z = np.zeros_like(a[0])
-    return np.array([[z, -a[2], a[1]], [a[2], z, -a[0]], [-a[1], a[0], z]])
 
 
 @dataclass(frozen=True)
