@@ -110,19 +110,24 @@ def sweep_command(
     if (plot_path is None) != (var is None):
         raise InputError("--plot" if plot_path is None else "--var", None, "--plot PATH together with --var NAME")
     engine = _engine(workers, scheduler, engine_name)   # checks the flags; nothing starts before `with`
-    spec = load_sweep(sweep_file)
-    store = default_store_path(out)
-    shape = " x ".join(f"{d.size} {d.name}" for d in spec.dimensions)
-    _say(f"{spec.size} points ({shape}); store {store}")
-    with engine as client:
+    with contextlib.ExitStack() as stack:
+        # local worker processes start in the background while the sweep is read and validated; a
+        # cluster only once the sweep is known to be valid
+        pool = stack.enter_context(engine) if engine_name == "processes" and workers is not None else None
+        spec = load_sweep(sweep_file)
+        store = default_store_path(out)
+        shape = " x ".join(f"{d.size} {d.name}" for d in spec.dimensions)
+        _say(f"{spec.size} points ({shape}); store {store}")
+        client = pool if pool is not None else stack.enter_context(engine)
         if client is not None and engine_name == "processes":
             _say(f"{workers} local worker processes")
         elif client is not None:
             link = getattr(client, "dashboard_link", None)
             _say(f"Dask cluster {client.scheduler.address}; dashboard {link or 'not available (install bokeh)'}")
         try:
-            # in-process: numpy data only, xarray need not import Dask to look for chunked arrays
-            with without_modules("dask") if client is None else contextlib.nullcontext():
+            # in-process or on a process pool: numpy data only, xarray need not import Dask to look
+            # for chunked arrays and a scheduler
+            with without_modules("dask") if client is None or pool is not None else contextlib.nullcontext():
                 outcome = run_sweep(spec, out, client=client, csv=csv_path, progress=_progress)
         except KeyboardInterrupt:
             _say(f"interrupted; the finished points are kept in {store}: rerun the same command to resume")

@@ -102,6 +102,13 @@ def build_dataset(spec: SweepSpec, records: Mapping[str, PointRecord], *, create
     return xr.Dataset(data_vars=data, coords=_coordinates(spec), attrs=attrs)
 
 
+def preload_writer() -> None:
+    """Import what :func:`build_dataset` and :func:`write_netcdf` need (xarray, h5netcdf: about 0.4 s),
+    e.g. in a thread while the points are computed elsewhere."""
+    import h5netcdf  # noqa: F401
+    import xarray  # noqa: F401
+
+
 def write_netcdf(ds, path: str | os.PathLike) -> None:
     """NetCDF-4 (engine h5netcdf), written atomically (temporary file + rename)."""
     from ..io import write_bytes_atomic

@@ -196,6 +196,20 @@ class ProcessEngine:
         if self._context.get_start_method() == "forkserver":
             self._context.set_forkserver_preload(list(_WORKER_PRELOAD))
         self._pool = None
+        self._starter = None
+
+    def start(self) -> None:
+        """Start the worker processes in the background and return at once: the fork server imports
+        the solver while this process goes on (reading and validating the sweep), and each worker
+        has loaded the kernels by the first chunk.  :func:`local_processes` calls it."""
+        import threading
+
+        def spawn():   # a forkserver start blocks until the server has imported _WORKER_PRELOAD
+            pool = self._executor()
+            for _ in range(self.workers):
+                pool.submit(_ready)
+        self._starter = threading.Thread(target=spawn, name="heavyrod-pool-start", daemon=True)
+        self._starter.start()
 
     def _executor(self):
         from concurrent.futures import ProcessPoolExecutor
@@ -211,6 +225,9 @@ class ProcessEngine:
 
     def shutdown(self) -> None:
         """Stop the worker processes (running tasks are finished first)."""
+        if self._starter is not None:
+            self._starter.join()
+            self._starter = None
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
@@ -222,6 +239,8 @@ class ProcessEngine:
         from concurrent.futures import as_completed
         from concurrent.futures.process import BrokenProcessPool
 
+        if self._starter is not None:
+            self._starter.join()
         pending, attempts, lost = list(chunks), 0, 0
         while pending:
             pool = self._executor()
@@ -272,9 +291,14 @@ def local_processes(workers: int) -> Iterator[ProcessEngine]:
         raise InputError("workers", workers, "an integer >= 1")
     engine = ProcessEngine(workers)
     try:
+        engine.start()
         yield engine
     finally:
         engine.shutdown()
+
+
+def _ready() -> None:
+    """The task a started worker runs first (its initializer does the work)."""
 
 
 def _pool_worker_start() -> None:

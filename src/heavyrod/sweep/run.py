@@ -2,12 +2,13 @@
 from __future__ import annotations
 
 import os
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
 from ..errors import InputError
-from .dataset import build_dataset, write_csv, write_netcdf
+from .dataset import build_dataset, preload_writer, write_csv, write_netcdf
 from .engine import ComputeStats, compute
 from .spec import SweepSpec
 from .store import PointStore, default_store_path
@@ -58,6 +59,8 @@ def run_sweep(spec: SweepSpec, out: str | os.PathLike | None, *, store: str | os
     keys = {p.key for p in spec.points()}
     stored = keys & store.keys()
     bar = None if progress is None else progress(total=len(keys), initial=len(stored))
+    if client is not None:   # this process waits for its workers: import the writer meanwhile
+        threading.Thread(target=preload_writer, name="heavyrod-preload-writer", daemon=True).start()
     try:
         on_record = None if bar is None else (lambda record: bar.update(1))
         on_chunk = None if bar is None or client is None else (lambda records: bar.update(len(records)))
