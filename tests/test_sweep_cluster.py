@@ -69,6 +69,17 @@ def test_local_cluster_gives_the_serial_results(spec, serial, client, tmp_path):
     assert len(PointStore(tmp_path / "r.nc.store").keys()) == spec.size    # written by the workers
 
 
+def _worker_environment():
+    return {name: os.environ.get(name) for name in ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS")}
+
+
+def test_local_cluster_workers_keep_the_default_allocator_and_one_blas_thread(client):
+    # the nanny's MALLOC_TRIM_THRESHOLD_ costs a solve 10-20 % more CPU (engine._COMPUTE_BOUND_WORKERS)
+    environments = client.run(_worker_environment)
+    assert len(environments) == 2
+    assert all(env == {"MALLOC_TRIM_THRESHOLD_": None, "OMP_NUM_THREADS": "1"} for env in environments.values())
+
+
 def test_an_existing_scheduler_by_address(spec, serial, client, tmp_path):
     with connect(client.scheduler.address) as remote:             # not a LocalCluster: the client writes
         outcome = run_sweep(spec, tmp_path / "r.nc", client=remote)

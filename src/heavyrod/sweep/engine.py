@@ -340,7 +340,12 @@ def local_cluster(workers: int, *, dashboard: bool = True) -> Iterator[Any]:
 # does not need), the event-loop tick every 20 ms, the memory monitor every 100 ms.  Workers of
 # local_cluster wake rarely instead (spawned worker processes inherit this configuration).  On the
 # shared 2-core test machine the gain was below the noise of the measurement (benchmarks/README.md).
+# The nanny also starts its workers with MALLOC_TRIM_THRESHOLD_=65536, which makes glibc hand freed
+# memory back to the system at every turn of a solve's churn of small arrays (10-20 % more CPU per
+# chunk, measured); the workers keep glibc's default and the single-threaded BLAS.
 _COMPUTE_BOUND_WORKERS = {
+    "distributed.nanny.pre-spawn-environ": {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1,
+                                            "OPENBLAS_NUM_THREADS": 1},
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "1s",
     "distributed.worker.memory.monitor-interval": "1s",
