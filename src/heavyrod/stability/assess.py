@@ -19,6 +19,7 @@ from ..errors import InputError
 from ..problem import SpecifiedRotation, SpecifiedTorque
 from ..solution import RodSolution
 from .discrete import DiscreteRod, layer_mesh
+from .liftoff import LiftOff, liftoff_test
 
 __all__ = ["Stability", "Resolution", "assess", "stability_document", "discrete_rod", "DEFAULT_EDGES"]
 
@@ -26,6 +27,7 @@ DEFAULT_EDGES = 240          # edges of the fine discretisation (the coarse one 
 _ZERO = 1e-9                 # |eigenvalue| below this x the spectrum's scale counts as zero (undecided)
 _MIN_LAYER = 1e-4            # layer widths below this are floored (a mesh cannot resolve them anyway)
 _MAX_DEVIATION = 0.05        # rad: a discrete equilibrium farther than this from the sampled one is another state
+_LIFTOFF_CLEAR = 1e-6        # |det J| / prod |columns| below this: the lift-off test is within its differencing error
 
 
 @dataclass(frozen=True)
@@ -65,8 +67,13 @@ class Stability:
     control : "rotation" (phi1 given, Eq. 5) or "torque" (Q given, Eq. 9).
     fine, coarse : the :class:`Resolution` at N and N/2 edges.
     resolved : both resolutions give the same index, and the smallest eigenvalue is farther from zero
-        than the two resolutions differ (its error estimate): the verdict is not a discretisation artefact.
+        than the two resolutions differ (its error estimate): the verdict is not a discretisation artefact;
+        for a touchdown solution also the lift-off determinant clear of its differencing error.
     seconds : wall time.
+    liftoff : for a touchdown solution, the lift-off test (:class:`~heavyrod.stability.liftoff.LiftOff`:
+        can the touchdown point run?) whose unstable verdict adds one to ``index``; None otherwise.
+    model : what was assessed (the rod clamped at both ends; or the suspended span held at the TDP plus
+        the lift-off test; or, on a sliding floor, the held span alone: a lower bound of the index).
     """
 
     stable: bool
@@ -78,6 +85,8 @@ class Stability:
     coarse: Resolution
     resolved: bool
     seconds: float
+    liftoff: LiftOff | None = None
+    model: str = "clamped"
 
     @property
     def n_edges(self) -> int:
@@ -90,6 +99,8 @@ class Stability:
             "stability_method": self.method, "stability_control": self.control,
             "stability_resolved": self.resolved, "stability_edges": [self.coarse.n_edges, self.fine.n_edges],
             "stability_index_coarse": self.coarse.index, "min_eigenvalue_coarse": self.coarse.min_eigenvalue,
+            "stability_model": self.model,
+            **({} if self.liftoff is None else self.liftoff.to_dict()),
         }
 
 
@@ -202,12 +213,46 @@ def assess(solution: RodSolution, n_edges: int = DEFAULT_EDGES, control: str | N
             coarse, fine = _pair(solution, problem, n_edges, conjugate, curvature)
             mesh = "graded into the clamp layers and along the curvature"
     control = "rotation" if problem.rotation_specified else "torque"
+    liftoff, model = _touchdown(solution, problem)
     method = (f"inertia of the constrained Hessian of a discrete Kirchhoff rod ({fine.n_edges} edges {mesh}, "
               f"Newton re-solved discrete equilibrium; {control} control; "
               f"same verdict at {coarse.n_edges} edges: {'yes' if coarse.index == fine.index else 'NO'})")
-    return Stability(stable=bool(fine.index == 0 and fine.min_eigenvalue > 0), index=fine.index,
+    if liftoff is not None:
+        method += (f"; the suspended span held at the touchdown point, plus the lift-off test (sign of det "
+                   f"d({', '.join(liftoff.conditions)})/d({', '.join(liftoff.unknowns)}): "
+                   f"{'stable' if liftoff.stable else 'UNSTABLE'})")
+    elif model != "clamped":
+        method += "; " + model
+    index = fine.index + (0 if liftoff is None or liftoff.stable else 1)
+    resolved = _resolved(coarse, fine) and (_clear(liftoff) if liftoff is not None else model == "clamped")
+    return Stability(stable=bool(index == 0 and fine.min_eigenvalue > 0), index=index,
                      min_eigenvalue=fine.min_eigenvalue, method=method, control=control, fine=fine,
-                     coarse=coarse, resolved=_resolved(coarse, fine), seconds=time.perf_counter() - start)
+                     coarse=coarse, resolved=resolved, seconds=time.perf_counter() - start,
+                     liftoff=liftoff, model=model)
+
+
+_TOUCHDOWN_MODEL = "touchdown: the suspended span held at the touchdown point, plus the lift-off test"
+
+
+def _touchdown(solution, problem) -> tuple[LiftOff | None, str]:
+    """The lift-off test of a touchdown solution (None for a clamped one, or on a sliding floor) and the
+    name of the model assessed."""
+    if getattr(solution, "touchdown_problem", None) is None:
+        return None, "clamped"
+    if getattr(solution, "grounded", False):
+        return None, ("touchdown on a sliding floor: the suspended span held at the touchdown point only "
+                      "(no lift-off test; the index is a lower bound)")
+    try:
+        return liftoff_test(solution, problem), _TOUCHDOWN_MODEL
+    except InputError as err:   # a clamped re-solve near the touchdown state failed: say so, do not guess
+        return None, (f"touchdown: the suspended span held at the touchdown point only, the lift-off test "
+                      f"failed ({err.value}; the index is a lower bound)")
+
+
+def _clear(liftoff: LiftOff) -> bool:
+    """The lift-off determinant farther from zero than its differencing error (Hadamard ratio)."""
+    scale = float(np.prod(np.linalg.norm(liftoff.jacobian, axis=0)))
+    return bool(scale > 0.0 and abs(liftoff.determinant) > _LIFTOFF_CLEAR * scale)
 
 
 def _pair(solution, problem, n_edges, conjugate, curvature) -> tuple[Resolution, Resolution]:

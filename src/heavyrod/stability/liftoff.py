@@ -1,0 +1,135 @@
+"""The lift-off test of a touchdown equilibrium: can the touchdown point run (docs/stability.md, "Touchdown").
+
+The energy test of :func:`~heavyrod.stability.assess` holds the suspended span at the touchdown point
+(TDP): a clamp there is exactly the critical cone of the rigid floor's contact for the span's shape, but
+the place where the line lifts off, the suspended length ``ell`` and the TDP's position ``X_T`` along the
+route (and, laterally free, ``Z_T`` across it) are not shape perturbations of a span of fixed length.
+They are fixed by the touchdown conditions, which the clamped span does not impose:
+
+    kappa_y = R''(0).j = 0           the moment-free lift-off (Y'' = 0: curvature continuous with the laid line)
+    v       = the vessel input       top tension, horizontal tension or layback, held
+    kappa_z = R''(0).k = 0           ("free" only: the TDP slides laterally, no lateral moment)
+
+as functions of the TDP unknowns u = (ell, X_T[, Z_T]) through the clamped span that solves the rest
+(:meth:`~heavyrod.touchdown.TouchdownProblem.equivalent_problem`, the load held: phi1, or Q).  Their
+Jacobian ``J = d(kappa_y, v[, kappa_z]) / d(ell, X_T[, Z_T])`` (m x m, m = 2 or 3, central differences of
+clamped solves, independent of the discrete rod) is the Schur complement of the linearised touchdown
+boundary-value problem on the span's Jacobi operator, so ``det(BVP) = det(span) det(J)``:
+
+- det J = 0 where the held span is regular is a fold of the touchdown branch in its load;
+- along the held family (kappa_z = 0 and v fixed, ell the parameter) the lift-off curvature changes
+  by ``dkappa_y/dell = det J / det J_sub`` (J_sub: J without its first row and column).  Peeling a line
+  off a rigid floor with no adhesion releases the energy ``G = eps^2 kappa_y^2/2`` per unit length
+  (negative dE/dell, zero at kappa_y = 0 with a double zero): the lift-off is stable when a longer span
+  would curve *less* at the TDP (kappa_y < 0 beyond: the admissible side is the shorter span, up
+  the energy), unstable when it would curve more (the line then peels off the floor by itself).
+
+The sign of ``det J`` for a stable lift-off is fixed by the untwisted lay, where dkappa_y/dell < 0 and each
+further unknown stiffens its own condition (moving the TDP towards the vessel at a fixed length slackens
+the line, ``dv/dX_T < 0``; moving it sideways bends it back, ``dkappa_z/dZ_T < 0``), so that
+``sign det J_sub = (-1)^(m-1)``: the lift-off is stable when ``(-1)^m det J > 0``.
+Counting the sign of det J rather than of dkappa_y/dell keeps the verdict free of the zeros of J_sub,
+where the held family turns in ell without any change of the touchdown problem.
+"""
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..problem import SpecifiedRotation, SpecifiedTorque
+
+__all__ = ["LiftOff", "liftoff_test", "DEFAULT_DELTA"]
+
+DEFAULT_DELTA = 1e-4     # central-difference step of ell, X_T, Z_T (reference lengths; ell ~ 1)
+_SOLVE_TOL = 1e-10       # tolerance of the clamped solves (their noise / delta stays ~1e-6)
+
+
+@dataclass(frozen=True)
+class LiftOff:
+    """Outcome of :func:`liftoff_test`.
+
+    unknowns, conditions : names of J's columns and rows.  jacobian : J, shape (m, m) (reference units).
+    determinant : det J.  stable : ``(-1)^m det J > 0`` (module docstring).  curvature_rate :
+    dkappa_y/dell along the held family (det J / det J_sub; infinite where the family turns in ell).
+    seconds : wall time (2 m + 1 clamped solves).
+    """
+
+    unknowns: tuple[str, ...]
+    conditions: tuple[str, ...]
+    jacobian: np.ndarray
+    determinant: float
+    stable: bool
+    curvature_rate: float
+    seconds: float
+
+    def to_dict(self) -> dict:
+        return {"liftoff_stable": self.stable, "liftoff_determinant": self.determinant,
+                "liftoff_curvature_rate": self.curvature_rate if np.isfinite(self.curvature_rate) else None}
+
+
+def _conditions(touchdown, span, ell: float, X: float) -> np.ndarray:
+    """(kappa_y, v, kappa_z) of a converged clamped span of length ``ell`` with its TDP at X (reference
+    units: the span's own lengths are in ell, its forces in w ell)."""
+    R2 = span.derivative(np.array([0.0]), 2)[:, 0] / ell
+    name, _ = touchdown.vessel_input
+    if name == "top_tension":
+        v = float(np.asarray(span.tension(np.array([1.0]))).ravel()[0]) * ell
+    elif name == "horizontal_tension":
+        v = -float(span.C[0]) * ell
+    else:
+        v = float(touchdown.A1[0]) - X
+    return np.array([R2[1], v, R2[2]])
+
+
+def liftoff_test(solution, problem=None, delta: float = DEFAULT_DELTA) -> LiftOff:
+    """The lift-off test of a converged touchdown ``solution`` (``lateral`` "free" or "fixed") under the
+    twist control of ``problem`` (its equivalent clamped problem, default the solution's own; a
+    :class:`~heavyrod.problem.SpecifiedRotation` holds phi1, a torque condition holds Q).
+
+    Raises InputError for a solution with a grounded (sliding) segment, whose TDP conditions differ."""
+    from ..numeric.solver import solve
+
+    start = time.perf_counter()
+    touchdown = solution.touchdown_problem
+    if getattr(solution, "grounded", False):
+        raise InputError("lateral", touchdown.lateral, "'free' or 'fixed' for the lift-off test (a sliding "
+                         "grounded segment has other conditions at the TDP)")
+    problem = solution.problem if problem is None else problem
+    ell0 = float(solution.suspended_length)
+    free = touchdown.lift_off_lateral == "free"
+    u0 = np.array([ell0, solution.tdp_position, solution.tdp_lateral_offset])
+    m = 3 if free else 2
+
+    def span_at(u, guess):
+        clamped = touchdown.equivalent_problem(u[0], u[1], u[2])
+        twist = problem.twist
+        if isinstance(twist, SpecifiedTorque):          # the same Q: Tw scales with the length
+            twist = SpecifiedTorque(twist.total_twist * u[0] / ell0)
+        elif not isinstance(twist, SpecifiedRotation):  # pragma: no cover - the two twist conditions
+            raise InputError("problem", twist, "a rotation or torque twist condition")
+        span = solve(dataclasses.replace(clamped, twist=twist), initial_guess=guess, tol=_SOLVE_TOL)
+        if not span.success:
+            raise InputError("solution", span.status.name, "a touchdown equilibrium whose clamped span "
+                             "re-solves at nearby suspended lengths (the lift-off test)")
+        return span
+
+    base = span_at(u0, solution)
+    J = np.zeros((3, m))
+    for j in range(m):
+        step = np.zeros(3)
+        step[j] = delta
+        plus, minus = u0 + step, u0 - step
+        J[:, j] = (_conditions(touchdown, span_at(plus, base), plus[0], plus[1])
+                   - _conditions(touchdown, span_at(minus, base), minus[0], minus[1])) / (2.0 * delta)
+    J = J[:m]
+    det = float(np.linalg.det(J))
+    sub = float(np.linalg.det(J[1:, 1:]))
+    rate = det / sub if sub != 0.0 else float("inf")
+    names = ("ell", "X_T", "Z_T")[:m]
+    rows = ("kappa_y", touchdown.vessel_input[0], "kappa_z")[:m]
+    return LiftOff(unknowns=names, conditions=rows, jacobian=J, determinant=det,
+                   stable=bool((-1) ** m * det > 0.0), curvature_rate=rate, seconds=time.perf_counter() - start)
