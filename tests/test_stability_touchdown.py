@@ -1,0 +1,142 @@
+"""Stability of touchdown equilibria (the held span plus the lift-off test) and the exchange of stability
+along branches of both models: at a fold of the held load the index changes by exactly one, and
+elsewhere only at a located branch point (docs/stability.md, "Touchdown solutions")."""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import heavyrod
+from heavyrod.numeric.branches import follow_problem, twist_functionals
+from heavyrod.numeric.continuation import ContinuationOptions, follow
+from heavyrod.numeric.touchdown import solve_touchdown
+from heavyrod.problem import RodProblem, SpecifiedRotation
+from heavyrod.stability import assess
+from heavyrod.stability.liftoff import liftoff_test
+from heavyrod.touchdown import TouchdownProblem
+
+# a 45 deg chute, the vessel yawed 10 deg (the power cable's geometry, heavyrod lay's reference units),
+# the laid line held on the route ("fixed"): its branch in phi1 has a fold at 76.108 rad with the span stable
+THETA1 = math.radians(45.0)
+EDGES = 120        # the verdicts along the branches (the same indices as 240 and 480: the refinement test)
+MARGIN = 1e-3      # rad: points this close to a fold are skipped (the discrete fold sits O(h^2) away)
+
+
+def touchdown(phi1: float = 0.0, lateral: str = "fixed", eps: float = 0.05) -> TouchdownProblem:
+    beta = 1.0 / math.tan(THETA1)
+    return TouchdownProblem(epsilon=eps, clamp_height=math.hypot(1.0, beta) - beta, theta1=THETA1,
+                            psi1=math.radians(10.0), twist=SpecifiedRotation(phi1), lateral=lateral, kappa=0.75)
+
+
+def assert_exchange_rule(branch, load: str) -> int:
+    """Along ``branch`` the index changes across every fold of ``load`` by exactly one and nowhere else
+    but at a located branch point; returns the number of folds crossed."""
+    folds = [sp for sp in branch.special_points if sp.kind == "fold" and sp.parameter == load]
+    fold_lams = [sp.lam for sp in folds]
+    kept = [i for i, p in enumerate(branch.points) if p.special is None
+            and all(abs(p.lam - lam) > MARGIN for lam in fold_lams)]
+    crossed = 0
+    for a, b in zip(kept[:-1], kept[1:]):
+        between = [sp for sp in branch.special_points if a < sp.index < b]
+        change = branch.points[b].stability.index - branch.points[a].stability.index
+        if any(sp.kind == "fold" and sp.parameter == load for sp in between):
+            assert abs(change) == 1, (a, b, change)
+            crossed += 1
+        elif not any(sp.kind == "branch_point" for sp in between):
+            assert change == 0, (a, b, branch.points[a].lam, branch.points[b].lam, change)
+    return crossed
+
+
+@pytest.fixture(scope="module")
+def touchdown_branch():
+    """The fixed-floor touchdown branch in phi1 through its fold: followed without verdicts to 62 rad
+    (index 0 there, smallest eigenvalue 0.09), then with a verdict at every point past the fold."""
+    problem = touchdown()
+
+    def family(lam):
+        return dataclasses.replace(problem, twist=SpecifiedRotation(lam))
+
+    functionals = twist_functionals(problem, "phi1")
+    near = follow(family, solve_touchdown(problem), 0.0, 62.0, parameter="phi1", functionals=functionals,
+                  options=ContinuationOptions(step=0.5, max_step=5.0, max_points=40), stability=None)
+    assert near.completed
+    last = near.points[-1]
+    return follow(family, last.solution, last.lam, 80.0, parameter="phi1", functionals=functionals,
+                  options=ContinuationOptions(step=2.0, max_step=5.0, max_points=16),
+                  stability=lambda s: assess(s, EDGES))
+
+
+def test_touchdown_branch_obeys_the_exchange_rule(touchdown_branch):
+    branch = touchdown_branch
+    folds = branch.folds("phi1")
+    assert len(folds) == 1 and folds[0].lam == pytest.approx(76.108, abs=2e-3)
+    assert assert_exchange_rule(branch, "phi1") == 1
+    # the held span stays stable through the fold: the index that changes is the lift-off's
+    assert all(p.stability.fine.index == 0 for p in branch.points)
+    before = [p for p in branch.points if p.special is None and p.arclength < branch.points[folds[0].index].arclength]
+    after = [p for p in branch.points if p.arclength > branch.points[folds[0].index].arclength]
+    assert all(p.stability.stable and p.stability.liftoff.stable for p in before)
+    assert all(not p.stability.stable and p.stability.index == 1 for p in after)
+    # the fold of Tw (torque control's) is on the branch too, 0.02 rad earlier: no change there
+    assert any(sp.parameter == "total_twist" for sp in branch.special_points)
+
+
+def test_liftoff_determinant_vanishes_at_the_touchdown_fold(touchdown_branch):
+    """det J is the touchdown BVP's determinant over the span's: it changes sign at the fold, where it is
+    small against its size elsewhere on the branch, and at no regular point before."""
+    branch = touchdown_branch
+    fold = branch.folds("phi1")[0]
+    dets = np.array([p.stability.liftoff.determinant for p in branch.points])
+    assert abs(dets[fold.index]) < 1e-3 * np.max(np.abs(dets))
+    signs = np.sign(dets)
+    assert np.all(signs[:fold.index] == signs[0]) and np.all(signs[fold.index + 1:] == -signs[0])
+
+
+@pytest.fixture(scope="module")
+def g2_branch():
+    """The clamped G2 branch (a = (0.6, 0.3, 0.2), theta1 = 30 deg, psi1 = 45 deg, eps = 0.1) in phi1,
+    with verdicts from 19 rad through the maximum of Tw (22.046) and the fold in phi1 (22.176)."""
+    g2 = heavyrod.solve(RodProblem.from_angles(0.1, (0.6, 0.3, 0.2), math.radians(30.0), math.radians(45.0)))
+    near = follow_problem(g2, "phi1", math.degrees(19.0), stability=None,
+                          options=ContinuationOptions(step=0.5, max_step=5.0, max_points=60))
+    assert near.completed
+    return follow_problem(near.points[-1].solution, "phi1", math.degrees(30.0),
+                          options=ContinuationOptions(step=0.5, max_step=2.0, max_points=16),
+                          stability=lambda s: assess(s, EDGES))
+
+
+def test_clamped_branch_obeys_the_exchange_rule(g2_branch):
+    folds = g2_branch.folds("phi1")
+    assert len(folds) == 1 and folds[0].lam == pytest.approx(22.1758, abs=1e-3)
+    assert assert_exchange_rule(g2_branch, "phi1") == 1
+    assert g2_branch.points[0].stability.stable and g2_branch.points[-1].stability.index == 1
+
+
+def test_touchdown_verdicts_are_unchanged_under_mesh_refinement(touchdown_branch):
+    """The untwisted lay, a point before the fold and one past it, at 120, 240 and 480 edges: same
+    index, resolved from 240 on, the smallest eigenvalue converging (differences falling)."""
+    states = [solve_touchdown(touchdown()), touchdown_branch.points[3].solution, touchdown_branch.points[-1].solution]
+    for state, index in zip(states, (0, 0, 1)):
+        verdicts = [assess(state, n) for n in (120, 240, 480)]
+        assert [v.index for v in verdicts] == [index] * 3
+        assert verdicts[1].resolved and verdicts[2].resolved
+        lam = [v.min_eigenvalue for v in verdicts]
+        assert abs(lam[2] - lam[1]) < abs(lam[1] - lam[0]) and lam[2] > 0
+        assert verdicts[2].liftoff.stable == (index == 0)
+
+
+def test_untwisted_lay_lifts_off_stably_in_both_lateral_modes():
+    """A catenary-like lay: a longer span at the same top tension curves less at the TDP (the lift-off
+    point is restored), and the determinant sign convention says stable in both modes."""
+    for lateral, m in (("fixed", 2), ("free", 3)):
+        sol = solve_touchdown(touchdown(lateral=lateral))
+        test = liftoff_test(sol)
+        assert test.stable and test.jacobian.shape == (m, m)
+        assert test.curvature_rate < 0
+        assert test.conditions[:2] == ("kappa_y", "top_tension") and test.unknowns[:2] == ("ell", "X_T")
+        st = assess(sol)
+        assert st.stable and st.resolved and st.liftoff.stable
+        assert st.to_dict()["liftoff_stable"] is True and "lift-off" in st.to_dict()["stability_model"]
