@@ -44,3 +44,48 @@ def test_lay_reports_the_hockling_index_and_stability(tmp_path):
     assert doc["hockling_warning"] is (doc["max_hockling_index"] >= 0.5)
     assert doc["stable"] is True and doc["stability_index"] == 0
     assert "hockling index" in out.output and "stability (rotation control)" in out.output
+
+
+def test_lay_touchdown_stability_says_how_it_was_obtained(tmp_path):
+    """The touchdown model: the held span, the lift-off test, the mesh and whether it is resolved."""
+    case = EXAMPLES / "lay" / "power_cable_hockling.toml"
+    text = (case.read_text().replace('model = "clamped"', 'model = "touchdown"')
+            .replace('clamp_rotation = "0 deg"', 'clamp_rotation = "1800 deg"'))
+    path = tmp_path / "t.toml"
+    path.write_text(text)
+    out = CliRunner().invoke(app, ["lay", str(path), "--stability", "--json", str(tmp_path / "s.json")])
+    assert out.exit_code == 0, out.output
+    doc = json.loads((tmp_path / "s.json").read_text())
+    assert doc["model"] == "touchdown" and doc["stable"] is True and doc["stability_index"] == 0
+    assert doc["liftoff_stable"] is True and doc["liftoff_curvature_rate"] < 0
+    assert "lift-off" in doc["stability_model"] and "lift-off test" in doc["stability_method"]
+    assert doc["stability_resolved"] is True and doc["stability_edges"] == [120, 240]
+    assert "stability_note" not in doc
+    assert "lift-off (touchdown point)" in out.output and "240 edges" in out.output
+
+
+def test_an_unresolved_verdict_is_refined_then_flagged(monkeypatch):
+    """A verdict that stays unresolved is recomputed at twice the edges up to max_edges, then flagged."""
+    import dataclasses
+    import importlib
+
+    import heavyrod
+    from heavyrod.problem import RodProblem
+
+    assess_module = importlib.import_module("heavyrod.stability.assess")   # the package exports the function
+
+    sol = heavyrod.solve(RodProblem.from_angles(0.2, (0.7, 0.3, 0.0), 0.35, 0.0))
+    seen = []
+    real = assess_module.assess
+
+    def unresolved(solution, n_edges=240, control=None):
+        seen.append(n_edges)
+        return dataclasses.replace(real(solution, n_edges, control), resolved=False)
+
+    monkeypatch.setattr(assess_module, "assess", unresolved)
+    doc = assess_module.stability_document(sol, max_edges=960)
+    assert seen == [240, 480, 960]
+    assert doc["stability_resolved"] is False and doc["stability_edges"] == [480, 960]
+    assert doc["stability_note"].startswith("NOT resolved at 480 and 960 edges")
+    seen.clear()
+    assert "stability_note" in assess_module.stability_document(sol) and seen == [240]

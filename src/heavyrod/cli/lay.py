@@ -113,6 +113,8 @@ def _print_summary(result: LayResult, summary: dict) -> None:
 
         console.print(f"WARNING: {hockling_message(summary['max_hockling_index'], summary['hockling_index_position'])}",
                       markup=False)
+    if summary.get("stability_note"):
+        console.print(f"WARNING: stability verdict {summary['stability_note']}", markup=False)
     console.print(f"{result.state}: {summary['message']}", markup=False)
 
 
@@ -128,9 +130,16 @@ def _stability_rows(table, summary: dict) -> None:
     if "stable" in summary:
         verdict = ("n/a" if summary["stable"] is None else "stable" if summary["stable"]
                    else f"UNSTABLE (index {summary['stability_index']})")
+        if summary["stable"] is not None and not summary.get("stability_resolved", True):
+            verdict += " (NOT resolved)"
         table.add_row(f"stability ({summary.get('stability_control', 'n/a')} control)", verdict, "")
         if summary.get("min_eigenvalue") is not None:
             table.add_row("  smallest eigenvalue", f"{summary['min_eigenvalue']:.6g}", "")
+        if summary.get("liftoff_stable") is not None:
+            table.add_row("  lift-off (touchdown point)", "stable" if summary["liftoff_stable"] else "UNSTABLE", "")
+        if summary.get("stability_edges"):
+            table.add_row("  discrete rod", f"{summary['stability_edges'][1]} edges"
+                          + ("" if summary.get("stability_resolved") else " (not resolved)"), "")
 
 
 @app.command("lay", cls=OneLineUsageErrors)
@@ -174,9 +183,9 @@ def lay_command(
     result = analyse(lay_case, method=method)
     summary = result.summary()
     if stability:
-        from ..stability import stability_document
+        from ..stability.assess import MAX_REFINED_EDGES, stability_document
 
-        summary.update(stability_document(result.solution))
+        summary.update(stability_document(result.solution, max_edges=MAX_REFINED_EDGES))
     if json_path is not None:
         write_json(json_path, summary)
     if csv_path is not None:

@@ -167,9 +167,9 @@ def solve_command(case: CaseFile = None, eps: Eps = None, kappa: Kappa = None, p
         solution = api.solve(problem, options["method"], **solver_options(options))
     doc = solution_document(solution, points=options["points"])
     if stability:
-        from ..stability import stability_document
+        from ..stability.assess import MAX_REFINED_EDGES, stability_document
 
-        doc.update(stability_document(solution))
+        doc.update(stability_document(solution, max_edges=MAX_REFINED_EDGES))
     if json_path is not None:
         write_output("--json", json_path, doc)
     if json_path != "-":

@@ -21,9 +21,11 @@ from ..solution import RodSolution
 from .discrete import DiscreteRod, layer_mesh
 from .liftoff import LiftOff, liftoff_test
 
-__all__ = ["Stability", "Resolution", "assess", "stability_document", "discrete_rod", "DEFAULT_EDGES"]
+__all__ = ["Stability", "Resolution", "assess", "stability_document", "discrete_rod", "DEFAULT_EDGES",
+           "MAX_REFINED_EDGES"]
 
 DEFAULT_EDGES = 240          # edges of the fine discretisation (the coarse one has half)
+MAX_REFINED_EDGES = 960      # the CLI refines an unresolved verdict up to this many edges
 _ZERO = 1e-9                 # |eigenvalue| below this x the spectrum's scale counts as zero (undecided)
 _MIN_LAYER = 1e-4            # layer widths below this are floored (a mesh cannot resolve them anyway)
 _MAX_DEVIATION = 0.05        # rad: a discrete equilibrium farther than this from the sampled one is another state
@@ -275,9 +277,13 @@ def _resolved(coarse: Resolution, fine: Resolution) -> bool:
 
 
 
-def stability_document(solution: RodSolution, n_edges: int = DEFAULT_EDGES) -> dict:
+def stability_document(solution: RodSolution, n_edges: int = DEFAULT_EDGES, max_edges: int | None = None) -> dict:
     """The ``--stability`` keys of the JSON documents: :meth:`Stability.to_dict` for a successful
-    solution, the same keys with null values (and the reason) otherwise."""
+    solution, the same keys with null values (and the reason) otherwise.
+
+    ``max_edges``: while the verdict is not resolved, it is recomputed with twice the edges, up to this
+    many (default: no refinement); a verdict still not resolved is flagged (``stability_resolved``
+    false, and ``stability_note`` says what to do), never passed off as resolved."""
     if not solution.success:
         return {"stable": None, "stability_index": None, "min_eigenvalue": None,
                 "stability_method": f"not assessed: the solve did not converge ({solution.status.name})"}
@@ -286,4 +292,15 @@ def stability_document(solution: RodSolution, n_edges: int = DEFAULT_EDGES) -> d
                 "stability_method": "not assessed: under a current the load has no energy (the drag is not "
                                     "conservative), so the energy test does not apply"}
     st = assess(solution, n_edges)
-    return {**st.to_dict(), "stability_seconds": st.seconds}
+    seconds = st.seconds
+    while not st.resolved and max_edges is not None and 2 * st.n_edges <= max_edges:
+        st = assess(solution, 2 * st.n_edges)
+        seconds += st.seconds
+    doc = {**st.to_dict(), "stability_seconds": seconds}
+    if not st.resolved:
+        doc["stability_note"] = (f"NOT resolved at {st.coarse.n_edges} and {st.n_edges} edges (the indices differ, "
+                                 f"a discrete equilibrium strays from the solution, the smallest eigenvalue is "
+                                 f"within its discretisation error of 0, or the lift-off test is within its "
+                                 f"differencing error): the verdict may be an artefact; refine with "
+                                 f"heavyrod.stability.assess(solution, n_edges=...)")
+    return doc

@@ -39,6 +39,7 @@ import numpy as np
 __all__ = ["DiscreteRod", "layer_mesh", "solid_angle", "solid_angle_derivatives"]
 
 _J = np.array([0.0, 1.0, 0.0])
+_ROUND_OFF_FLOOR = 1e3      # Newton accepts a stalled residual below this x tol (round-off, not a failure)
 
 
 def layer_mesh(n_edges: int, layer_width: float, length: float = 1.0, layer_fraction: float = 0.5,
@@ -268,12 +269,16 @@ class DiscreteRod:
 
         Returns (t (N, 3), lam (3,), residual, iterations, converged)."""
         scale = max(self.epsilon**2, abs(self.weight), 1e-300)
+        previous = np.inf
         for it in range(max_iterations + 1):
             grad, hess, jac, P = self.reduced(t, lam)
             g = self.constraint(t)
             res = max(np.max(np.abs(grad / np.repeat(self.h, 2))) / scale, np.max(np.abs(g)))
-            if res < tol:
+            # converged; or at the round-off floor (grad / h grows with N: ~2e-11 at 960 edges), where a
+            # Newton step no longer halves the residual
+            if res < tol or (res < _ROUND_OFF_FLOOR * tol and res > 0.5 * previous):
                 return t, lam, res, it, True
+            previous = res
             if it == max_iterations or not np.isfinite(res):
                 break
             n = grad.size
