@@ -109,3 +109,25 @@ def test_f2_script_runs(tmp_path):
     assert len(rows) == 3 and all(r[2].stable and r[3].stable for r in rows)
     f2.plot(branch, rows, tmp_path / "f2.png")
     assert (tmp_path / "f2.png").stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_hockling_cable_on_a_touchdown_floor_loses_stability_at_its_fold(tmp_path):
+    """The same cable with the touchdown model (free lift-off): the branch in the clamp rotation has a fold
+    at 15.054 turns where the lift-off test turns unstable (index 0 -> 1, the span itself stable), and
+    a second fold at 15.007 turns where it turns stable again (1 -> 0): a snap between the two."""
+    case = tmp_path / "t.toml"
+    case.write_text(HOCKLING.read_text().replace('model = "clamped"', 'model = "touchdown"'))
+    js = tmp_path / "t.json"
+    res = CliRunner().invoke(app, ["continue", str(case), "--param", "vessel.clamp_rotation", "--to", "6500 deg",
+                                   "--step", "0.3", "--max-points", "80", "--json", str(js)])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(js.read_text())
+    folds = [sp for sp in doc["special_points"] if sp["kind"] == "fold" and sp["parameter"] == "phi1"]
+    assert [round(sp["phi1_deg"] / 360.0, 3) for sp in folds] == [15.054, 15.007]
+    indices = [p["stability_index"] for p in doc["points"]]
+    first, second = folds[0]["index"], folds[1]["index"]
+    assert set(indices[:first - 1]) == {0} and set(indices[first + 1:second - 1]) == {1}
+    assert set(indices[second + 1:]) == {0}
+    assert doc["critical_clamp_rotation"] / TURN == pytest.approx(15.054, abs=1e-3)
+    assert doc["critical_twisting_moment"] == pytest.approx(29.48e3, rel=1e-3)

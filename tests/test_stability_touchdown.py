@@ -140,3 +140,45 @@ def test_untwisted_lay_lifts_off_stably_in_both_lateral_modes():
         st = assess(sol)
         assert st.stable and st.resolved and st.liftoff.stable
         assert st.to_dict()["liftoff_stable"] is True and "lift-off" in st.to_dict()["stability_model"]
+
+
+def _span_energy(problem: TouchdownProblem, ell: float, X: float, guess):
+    """Energy of the clamped span of length ``ell`` from the TDP at X (reference units, w Lref^2), by
+    Simpson quadrature of eps^2/2 |R''|^2 + Y plus the twist energy kappa eps^2 (2 pi Tw)^2/(2 ell); and
+    the span's lift-off curvature R''(0).j and its lowest point."""
+    span = heavyrod.solve(problem.equivalent_problem(ell, X, 0.0), initial_guess=guess, tol=1e-11)
+    assert span.success
+    x = np.linspace(0.0, 1.0, 20001)
+    weights = np.ones(x.size)
+    weights[1:-1:2], weights[2:-1:2] = 4.0, 2.0
+    weights *= (x[1] - x[0]) / 3.0
+    R2 = span.derivative(x, 2) / ell
+    Y = span.derivative(x, 0)[1] * ell
+    eps2 = problem.epsilon**2
+    E = ell * np.sum(weights * (0.5 * eps2 * np.sum(R2**2, axis=0) + Y))
+    E += 0.5 * problem.kappa * eps2 * (2.0 * math.pi * span.total_twist) ** 2 / ell
+    return E, float(R2[1, 0]), float(Y.min()), span
+
+
+def test_planar_lift_off_is_an_energy_minimum_by_quadrature():
+    """Independent of the determinant: lift the laid line (held where it lies, the vessel fixed: the TDP
+    moves back as the span grows, ell + X_T fixed) and integrate the span's energy.  Its rate is the
+    energy release of peeling, dE/dell = -eps^2 kappa_y^2/2, so the equilibrium kappa_y = 0 is the
+    minimum of the energy over the admissible spans: the shorter ones (kappa_y > 0) have more energy, the
+    longer ones (kappa_y < 0) dip below the floor."""
+    problem = dataclasses.replace(touchdown(), psi1=0.0)
+    sol = solve_touchdown(problem)
+    ell0, c = sol.suspended_length, sol.suspended_length + sol.tdp_position
+    assert liftoff_test(sol).stable
+    d = 1e-4
+    for ell in (0.98 * ell0, ell0, 1.01 * ell0):
+        E_plus = _span_energy(problem, ell + d, c - ell - d, sol)[0]
+        E_minus = _span_energy(problem, ell - d, c - ell + d, sol)[0]
+        _, kappa, _, _ = _span_energy(problem, ell, c - ell, sol)
+        rate = -0.5 * problem.epsilon**2 * kappa**2
+        assert (E_plus - E_minus) / (2 * d) == pytest.approx(rate, rel=1e-4, abs=1e-8)
+    E0, kappa0, low0, _ = _span_energy(problem, ell0, c - ell0, sol)
+    E_short, kappa_short, low_short, _ = _span_energy(problem, 0.99 * ell0, c - 0.99 * ell0, sol)
+    _, kappa_long, low_long, _ = _span_energy(problem, 1.01 * ell0, c - 1.01 * ell0, sol)
+    assert abs(kappa0) < 1e-8 and kappa_short > 0 > kappa_long
+    assert E_short > E0 and low_short > -1e-12 and low_long < -1e-8
