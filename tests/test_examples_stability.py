@@ -130,4 +130,5 @@ def test_hockling_cable_on_a_touchdown_floor_loses_stability_at_its_fold(tmp_pat
     assert set(indices[:first - 1]) == {0} and set(indices[first + 1:second - 1]) == {1}
     assert set(indices[second + 1:]) == {0}
     assert doc["critical_clamp_rotation"] / TURN == pytest.approx(15.054, abs=1e-3)
+    assert doc["critical_point"]["kind"] == "fold" and doc["critical_point"]["parameter"] == "phi1"
     assert doc["critical_twisting_moment"] == pytest.approx(29.48e3, rel=1e-3)

@@ -110,9 +110,11 @@ def critical_point(doc: dict) -> dict | None:
     first = doc["first_instability"]
     if first is not None:
         k = first["index"]
-        # a located special point is the last stable or the first unstable point of the change
+        # a located special point is the last stable or the first unstable point of the change; a fold of
+        # the held load first (the index changes there), then any other fold
         located = [sp for sp in doc["special_points"] if k - 1 <= sp["index"] <= k]
-        sp = min(located, key=lambda sp: (sp["kind"] != "fold", sp["index"]), default=None)
+        sp = min(located, key=lambda sp: (sp["kind"] != "fold", sp["parameter"] != doc.get("fold_parameter"),
+                                          sp["index"]), default=None)
         candidates.append((k, "first_unstable_point", None) if sp is None
                           else (sp["index"], sp["kind"], sp["parameter"]))
     folds = [sp for sp in doc["special_points"]
