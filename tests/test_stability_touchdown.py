@@ -182,3 +182,16 @@ def test_planar_lift_off_is_an_energy_minimum_by_quadrature():
     _, kappa_long, low_long, _ = _span_energy(problem, 1.01 * ell0, c - 1.01 * ell0, sol)
     assert abs(kappa0) < 1e-8 and kappa_short > 0 > kappa_long
     assert E_short > E0 and low_short > -1e-12 and low_long < -1e-8
+
+
+def test_torque_control_of_a_touchdown_lay_loses_stability_at_the_maximum_of_Q(touchdown_branch):
+    """Under torque control the held load is the moment Q (reference units: Q ell^2 of the span's own),
+    whose maximum along this branch comes before the fold in phi1: at 62 rad both controls are stable;
+    at 63.97 rad, past the maximum of Q, the torque-held lay is unstable and the clamp-held one is not."""
+    first, second = touchdown_branch.points[0], touchdown_branch.points[1]
+    Q = [p.solution.twisting_moment * p.solution.suspended_length**2 for p in (first, second)]
+    rotation = [p.stability for p in (first, second)]
+    torque = [assess(p.solution, EDGES, control="torque") for p in (first, second)]
+    assert [v.index for v in rotation] == [0, 0] and [v.index for v in torque] == [0, 1]
+    assert torque[1].control == "torque" and not torque[1].liftoff.stable and torque[1].fine.index == 0
+    assert Q[1] < Q[0]          # Q falls at the second point: its maximum lies between the two
