@@ -13,7 +13,7 @@ import heavyrod
 from heavyrod.numeric.branches import follow_problem, twist_functionals
 from heavyrod.numeric.continuation import ContinuationOptions, follow
 from heavyrod.numeric.touchdown import solve_touchdown
-from heavyrod.problem import RodProblem, SpecifiedRotation
+from heavyrod.problem import RodProblem, SpecifiedRotation, SpecifiedTorque
 from heavyrod.stability import assess
 from heavyrod.stability.liftoff import liftoff_test
 from heavyrod.touchdown import TouchdownProblem
@@ -129,14 +129,19 @@ def test_touchdown_verdicts_are_unchanged_under_mesh_refinement(touchdown_branch
 
 
 def test_untwisted_lay_lifts_off_stably_in_both_lateral_modes():
-    """A catenary-like lay: a longer span at the same top tension curves less at the TDP (the lift-off
-    point is restored), and the determinant sign convention says stable in both modes."""
+    """A catenary-like lay: a longer span with the vessel input held curves less at the TDP (the lift-off
+    point is restored), and the determinant sign convention says stable, in both lateral modes, for each
+    vessel input and both twist controls."""
+    base = solve_touchdown(touchdown())
+    inputs = ({}, {"horizontal_tension": base.horizontal_tension}, {"layback": base.layback},
+              {"twist": SpecifiedTorque(0.0)})
     for lateral, m in (("fixed", 2), ("free", 3)):
-        sol = solve_touchdown(touchdown(lateral=lateral))
-        test = liftoff_test(sol)
-        assert test.stable and test.jacobian.shape == (m, m)
-        assert test.curvature_rate < 0
-        assert test.conditions[:2] == ("kappa_y", "top_tension") and test.unknowns[:2] == ("ell", "X_T")
+        for given in inputs:
+            sol = solve_touchdown(dataclasses.replace(touchdown(lateral=lateral), **given))
+            test = liftoff_test(sol)
+            assert test.stable and test.jacobian.shape == (m, m) and test.curvature_rate < 0, (lateral, given)
+            assert test.conditions[1] == sol.touchdown_problem.vessel_input[0]
+            assert test.conditions[0] == "kappa_y" and test.unknowns[:2] == ("ell", "X_T")
         st = assess(sol)
         assert st.stable and st.resolved and st.liftoff.stable
         assert st.to_dict()["liftoff_stable"] is True and "lift-off" in st.to_dict()["stability_model"]

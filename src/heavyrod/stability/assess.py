@@ -5,7 +5,8 @@ asymptotic, clamped or touchdown), samples it on a discrete Kirchhoff rod (:mod:
 the clamp layers, re-solves the discrete equilibrium by Newton from it, and counts the negative
 eigenvalues of the second variation on the tangent space of the constraints (inextensibility, end
 positions, clamped tangents, and the end rotation for the rotation control).  It does so at two
-resolutions, N/2 and N edges, and reports both verdicts.
+resolutions, N/2 and N edges, and reports both verdicts.  A touchdown solution is its suspended span
+held at the touchdown point plus the lift-off test (:mod:`.liftoff`: can the touchdown point run?).
 """
 from __future__ import annotations
 
@@ -170,8 +171,9 @@ def assess(solution: RodSolution, n_edges: int = DEFAULT_EDGES, control: str | N
     """Stability of a converged equilibrium under the twist condition of its problem.
 
     ``solution``: a successful :class:`~heavyrod.solution.RodSolution` of a clamped
-    :class:`~heavyrod.problem.RodProblem`, or a touchdown solution (its suspended span, in its own
-    units, with the touchdown point held where it is: docs/stability.md, "Touchdown").
+    :class:`~heavyrod.problem.RodProblem`, or a touchdown solution: its suspended span (in its own
+    units) held at the touchdown point, plus the lift-off test, whose unstable verdict adds one to the
+    index (docs/stability.md, "Touchdown solutions"; on a sliding floor the held span only).
     ``n_edges``: edges of the fine discretisation (even, >= 20); the coarse one has half.
     ``control``: "rotation" or "torque" to assess the same equilibrium under that twist control instead
     (the clamp rotation phi1 of Eq. 5, or the moment Q of Eq. 9, held at the equilibrium's value).
