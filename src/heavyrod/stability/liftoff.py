@@ -1,4 +1,6 @@
-"""The lift-off test of a touchdown equilibrium: can the touchdown point run (docs/stability.md, "Touchdown").
+"""The lift-off test of a touchdown equilibrium: can the touchdown point run?
+
+(docs/stability.md, "Touchdown solutions").
 
 The energy test of :func:`~heavyrod.stability.assess` holds the suspended span at the touchdown point
 (TDP): a clamp there is exactly the critical cone of the rigid floor's contact for the span's shape, but
@@ -21,8 +23,9 @@ boundary-value problem on the span's Jacobi operator, so ``det(BVP) = det(span) 
   by ``dkappa_y/dell = det J / det J_sub`` (J_sub: J without its first row and column).  Peeling a line
   off a rigid floor with no adhesion releases the energy ``G = eps^2 kappa_y^2/2`` per unit length
   (negative dE/dell, zero at kappa_y = 0 with a double zero): the lift-off is stable when a longer span
-  would curve *less* at the TDP (kappa_y < 0 beyond: the admissible side is the shorter span, up
-  the energy), unstable when it would curve more (the line then peels off the floor by itself).
+  would curve *less* at the TDP (a longer span has kappa_y < 0 and dips below the floor: the admissible
+  spans are the shorter ones, higher in energy), unstable when it would curve more (the line then peels
+  off the floor by itself).
 
 The sign of ``det J`` for a stable lift-off is fixed by the untwisted lay, where dkappa_y/dell < 0 and each
 further unknown stiffens its own condition (moving the TDP towards the vessel at a fixed length slackens
