@@ -228,7 +228,8 @@ def assess(solution: RodSolution, n_edges: int = DEFAULT_EDGES, control: str | N
     elif model != "clamped":
         method += "; " + model
     index = fine.index + (0 if liftoff is None or liftoff.stable else 1)
-    resolved = _resolved(coarse, fine) and (_clear(liftoff) if liftoff is not None else model == "clamped")
+    # a failed lift-off test is not resolved; a sliding floor has none (its model says: a lower bound)
+    resolved = _resolved(coarse, fine) and (_clear(liftoff) if liftoff is not None else _LIFTOFF_FAILED not in model)
     return Stability(stable=bool(index == 0 and fine.min_eigenvalue > 0), index=index,
                      min_eigenvalue=fine.min_eigenvalue, method=method, control=control, fine=fine,
                      coarse=coarse, resolved=resolved, seconds=time.perf_counter() - start,
@@ -236,6 +237,7 @@ def assess(solution: RodSolution, n_edges: int = DEFAULT_EDGES, control: str | N
 
 
 _TOUCHDOWN_MODEL = "touchdown: the suspended span held at the touchdown point, plus the lift-off test"
+_LIFTOFF_FAILED = "the lift-off test failed"
 
 
 def _touchdown(solution, problem) -> tuple[LiftOff | None, str]:
@@ -249,8 +251,8 @@ def _touchdown(solution, problem) -> tuple[LiftOff | None, str]:
     try:
         return liftoff_test(solution, problem), _TOUCHDOWN_MODEL
     except InputError as err:   # a clamped re-solve near the touchdown state failed: say so, do not guess
-        return None, (f"touchdown: the suspended span held at the touchdown point only, the lift-off test "
-                      f"failed ({err.value}; the index is a lower bound)")
+        return None, (f"touchdown: the suspended span held at the touchdown point only, {_LIFTOFF_FAILED} "
+                      f"({err.value}; the index is a lower bound)")
 
 
 def _clear(liftoff: LiftOff) -> bool:
