@@ -5,7 +5,8 @@ asymptotic, clamped or touchdown), samples it on a discrete Kirchhoff rod (:mod:
 the clamp layers, re-solves the discrete equilibrium by Newton from it, and counts the negative
 eigenvalues of the second variation on the tangent space of the constraints (inextensibility, end
 positions, clamped tangents, and the end rotation for the rotation control).  It does so at two
-resolutions, N/2 and N edges, and reports both verdicts.
+resolutions, N/2 and N edges, and reports both verdicts.  A touchdown solution is its suspended span
+held at the touchdown point plus the lift-off test (:mod:`.liftoff`: can the touchdown point run?).
 """
 from __future__ import annotations
 
@@ -19,13 +20,17 @@ from ..errors import InputError
 from ..problem import SpecifiedRotation, SpecifiedTorque
 from ..solution import RodSolution
 from .discrete import DiscreteRod, layer_mesh
+from .liftoff import LiftOff, liftoff_test
 
-__all__ = ["Stability", "Resolution", "assess", "stability_document", "discrete_rod", "DEFAULT_EDGES"]
+__all__ = ["Stability", "Resolution", "assess", "stability_document", "discrete_rod", "DEFAULT_EDGES",
+           "MAX_REFINED_EDGES"]
 
 DEFAULT_EDGES = 240          # edges of the fine discretisation (the coarse one has half)
+MAX_REFINED_EDGES = 960      # the CLI refines an unresolved verdict up to this many edges
 _ZERO = 1e-9                 # |eigenvalue| below this x the spectrum's scale counts as zero (undecided)
 _MIN_LAYER = 1e-4            # layer widths below this are floored (a mesh cannot resolve them anyway)
 _MAX_DEVIATION = 0.05        # rad: a discrete equilibrium farther than this from the sampled one is another state
+_LIFTOFF_CLEAR = 1e-6        # |det J| / prod |columns| below this: the lift-off test is within its differencing error
 
 
 @dataclass(frozen=True)
@@ -65,8 +70,13 @@ class Stability:
     control : "rotation" (phi1 given, Eq. 5) or "torque" (Q given, Eq. 9).
     fine, coarse : the :class:`Resolution` at N and N/2 edges.
     resolved : both resolutions give the same index, and the smallest eigenvalue is farther from zero
-        than the two resolutions differ (its error estimate): the verdict is not a discretisation artefact.
+        than the two resolutions differ (its error estimate): the verdict is not a discretisation artefact;
+        for a touchdown solution also the lift-off determinant clear of its differencing error.
     seconds : wall time.
+    liftoff : for a touchdown solution, the lift-off test (:class:`~heavyrod.stability.liftoff.LiftOff`:
+        can the touchdown point run?) whose unstable verdict adds one to ``index``; None otherwise.
+    model : what was assessed (the rod clamped at both ends; or the suspended span held at the TDP plus
+        the lift-off test; or, on a sliding floor, the held span alone: a lower bound of the index).
     """
 
     stable: bool
@@ -78,6 +88,8 @@ class Stability:
     coarse: Resolution
     resolved: bool
     seconds: float
+    liftoff: LiftOff | None = None
+    model: str = "clamped"
 
     @property
     def n_edges(self) -> int:
@@ -90,6 +102,8 @@ class Stability:
             "stability_method": self.method, "stability_control": self.control,
             "stability_resolved": self.resolved, "stability_edges": [self.coarse.n_edges, self.fine.n_edges],
             "stability_index_coarse": self.coarse.index, "min_eigenvalue_coarse": self.coarse.min_eigenvalue,
+            "stability_model": self.model,
+            **({} if self.liftoff is None else self.liftoff.to_dict()),
         }
 
 
@@ -157,8 +171,9 @@ def assess(solution: RodSolution, n_edges: int = DEFAULT_EDGES, control: str | N
     """Stability of a converged equilibrium under the twist condition of its problem.
 
     ``solution``: a successful :class:`~heavyrod.solution.RodSolution` of a clamped
-    :class:`~heavyrod.problem.RodProblem`, or a touchdown solution (its suspended span, in its own
-    units, with the touchdown point held where it is: docs/stability.md, "Touchdown").
+    :class:`~heavyrod.problem.RodProblem`, or a touchdown solution: its suspended span (in its own
+    units) held at the touchdown point, plus the lift-off test, whose unstable verdict adds one to the
+    index (docs/stability.md, "Touchdown solutions"; on a sliding floor the held span only).
     ``n_edges``: edges of the fine discretisation (even, >= 20); the coarse one has half.
     ``control``: "rotation" or "torque" to assess the same equilibrium under that twist control instead
     (the clamp rotation phi1 of Eq. 5, or the moment Q of Eq. 9, held at the equilibrium's value).
@@ -202,12 +217,48 @@ def assess(solution: RodSolution, n_edges: int = DEFAULT_EDGES, control: str | N
             coarse, fine = _pair(solution, problem, n_edges, conjugate, curvature)
             mesh = "graded into the clamp layers and along the curvature"
     control = "rotation" if problem.rotation_specified else "torque"
+    liftoff, model = _touchdown(solution, problem)
     method = (f"inertia of the constrained Hessian of a discrete Kirchhoff rod ({fine.n_edges} edges {mesh}, "
               f"Newton re-solved discrete equilibrium; {control} control; "
               f"same verdict at {coarse.n_edges} edges: {'yes' if coarse.index == fine.index else 'NO'})")
-    return Stability(stable=bool(fine.index == 0 and fine.min_eigenvalue > 0), index=fine.index,
+    if liftoff is not None:
+        method += (f"; the suspended span held at the touchdown point, plus the lift-off test (sign of det "
+                   f"d({', '.join(liftoff.conditions)})/d({', '.join(liftoff.unknowns)}): "
+                   f"{'stable' if liftoff.stable else 'UNSTABLE'})")
+    elif model != "clamped":
+        method += "; " + model
+    index = fine.index + (0 if liftoff is None or liftoff.stable else 1)
+    # a failed lift-off test is not resolved; a sliding floor has none (its model says: a lower bound)
+    resolved = _resolved(coarse, fine) and (_clear(liftoff) if liftoff is not None else _LIFTOFF_FAILED not in model)
+    return Stability(stable=bool(index == 0 and fine.min_eigenvalue > 0), index=index,
                      min_eigenvalue=fine.min_eigenvalue, method=method, control=control, fine=fine,
-                     coarse=coarse, resolved=_resolved(coarse, fine), seconds=time.perf_counter() - start)
+                     coarse=coarse, resolved=resolved, seconds=time.perf_counter() - start,
+                     liftoff=liftoff, model=model)
+
+
+_TOUCHDOWN_MODEL = "touchdown: the suspended span held at the touchdown point, plus the lift-off test"
+_LIFTOFF_FAILED = "the lift-off test failed"
+
+
+def _touchdown(solution, problem) -> tuple[LiftOff | None, str]:
+    """The lift-off test of a touchdown solution (None for a clamped one, or on a sliding floor) and the
+    name of the model assessed."""
+    if getattr(solution, "touchdown_problem", None) is None:
+        return None, "clamped"
+    if getattr(solution, "grounded", False):
+        return None, ("touchdown on a sliding floor: the suspended span held at the touchdown point only "
+                      "(no lift-off test; the index is a lower bound)")
+    try:
+        return liftoff_test(solution, problem), _TOUCHDOWN_MODEL
+    except InputError as err:   # a clamped re-solve near the touchdown state failed: say so, do not guess
+        return None, (f"touchdown: the suspended span held at the touchdown point only, {_LIFTOFF_FAILED} "
+                      f"({err.value}; the index is a lower bound)")
+
+
+def _clear(liftoff: LiftOff) -> bool:
+    """The lift-off determinant farther from zero than its differencing error (Hadamard ratio)."""
+    scale = float(np.prod(np.linalg.norm(liftoff.jacobian, axis=0)))
+    return bool(scale > 0.0 and abs(liftoff.determinant) > _LIFTOFF_CLEAR * scale)
 
 
 def _pair(solution, problem, n_edges, conjugate, curvature) -> tuple[Resolution, Resolution]:
@@ -230,9 +281,13 @@ def _resolved(coarse: Resolution, fine: Resolution) -> bool:
 
 
 
-def stability_document(solution: RodSolution, n_edges: int = DEFAULT_EDGES) -> dict:
+def stability_document(solution: RodSolution, n_edges: int = DEFAULT_EDGES, max_edges: int | None = None) -> dict:
     """The ``--stability`` keys of the JSON documents: :meth:`Stability.to_dict` for a successful
-    solution, the same keys with null values (and the reason) otherwise."""
+    solution, the same keys with null values (and the reason) otherwise.
+
+    ``max_edges``: while the verdict is not resolved, it is recomputed with twice the edges, up to this
+    many (default: no refinement); a verdict still not resolved is flagged (``stability_resolved``
+    false, and ``stability_note`` says what to do), never passed off as resolved."""
     if not solution.success:
         return {"stable": None, "stability_index": None, "min_eigenvalue": None,
                 "stability_method": f"not assessed: the solve did not converge ({solution.status.name})"}
@@ -241,4 +296,15 @@ def stability_document(solution: RodSolution, n_edges: int = DEFAULT_EDGES) -> d
                 "stability_method": "not assessed: under a current the load has no energy (the drag is not "
                                     "conservative), so the energy test does not apply"}
     st = assess(solution, n_edges)
-    return {**st.to_dict(), "stability_seconds": st.seconds}
+    seconds = st.seconds
+    while not st.resolved and max_edges is not None and 2 * st.n_edges <= max_edges:
+        st = assess(solution, 2 * st.n_edges)
+        seconds += st.seconds
+    doc = {**st.to_dict(), "stability_seconds": seconds}
+    if not st.resolved:
+        doc["stability_note"] = (f"NOT resolved at {st.coarse.n_edges} and {st.n_edges} edges (the indices differ, "
+                                 f"a discrete equilibrium strays from the solution, the smallest eigenvalue is "
+                                 f"within its discretisation error of 0, or the lift-off test is within its "
+                                 f"differencing error): the verdict may be an artefact; refine with "
+                                 f"heavyrod.stability.assess(solution, n_edges=...)")
+    return doc
