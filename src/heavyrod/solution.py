@@ -48,6 +48,10 @@ class Status(enum.Enum):
     WRONG_BRANCH = ("The solver converged, but to the other catenary branch (concave up vs concave down) "
                     "than requested; the requested branch may not exist here (a compressive rod has no "
                     "clamp boundary layers at small epsilon). Try the other branch or a larger epsilon.")
+    NO_BRANCH = ("No equilibrium of the requested branch's shape was found for this problem: the concave-down "
+                 "(compressive) equilibria followed from a stiff arch, where they exist, turn concave up (into "
+                 "the tensile shape, without a fold) or cannot be started at this end geometry; the notes say "
+                 "where. Solve on the tensile branch, or at a larger epsilon.")
     FOLD = ("The branch of equilibria turns back (a fold, or limit point) before the requested value: "
             "no solution connected to the start exists beyond it; the notes name the parameter and the "
             "value where it turns. Follow the branch with `heavyrod continue` to see where it goes.")

@@ -22,13 +22,14 @@ import numpy as np
 
 from ..errors import InputError
 from ..geometry import angles_from_tangent, tangent_from_angles
+from ..problem import Branch as CatenaryBranch
 from ..problem import RodProblem, SpecifiedRotation, SpecifiedTorque
 from ..solution import RodSolution, Status
 from .continuation import Branch, BranchStatus, ContinuationOptions, follow
 from .ends import vec3
 
 __all__ = ["Parameter", "PARAMETERS", "follow_problem", "twist_functionals", "phi1_of", "stability_function",
-           "Reached", "reach", "HOMOTOPIES"]
+           "Reached", "reach", "HOMOTOPIES", "ROUTES", "arch_tangents"]
 
 
 @dataclass(frozen=True)
@@ -193,6 +194,16 @@ def _route_twist(problem: RodProblem):
             lambda lam: dataclasses.replace(problem, twist=make(lam)), 0.0, value, name)
 
 
+def _mixed(a: np.ndarray, b: np.ndarray, lam: float, name: str) -> tuple[float, float, float]:
+    """normalise((1 - lam) a + lam b), the homotopy of a unit tangent (InputError naming ``name`` where the
+    mixture passes through zero: a and b antiparallel)."""
+    v = (1.0 - lam) * np.asarray(a, float) + lam * np.asarray(b, float)
+    norm = float(np.linalg.norm(v))
+    if norm < 1e-6:
+        raise InputError(name, tuple(v), "a homotopy that does not pass through a zero tangent")
+    return vec3(v / norm)
+
+
 def _route_tangent(problem: RodProblem):
     """From the near-catenary top tangent (the outer catenary's, no top clamp layer) to B1, along
     B(lam) = normalise((1 - lam) B_cat + lam B1), lam in [0, 1]."""
@@ -202,20 +213,152 @@ def _route_tangent(problem: RodProblem):
     b_cat = (np.array([0.0, 1.0, 0.0]) - C0) / np.linalg.norm(np.array([0.0, 1.0, 0.0]) - C0)
 
     def at(lam: float) -> RodProblem:
-        b = (1.0 - lam) * b_cat + lam * problem.B1
-        norm = float(np.linalg.norm(b))
-        if norm < 1e-6:
-            raise InputError("end_tangent", tuple(b), "a homotopy that does not pass through a zero tangent")
-        return problem if lam == 1.0 else dataclasses.replace(problem, end_tangent=vec3(b / norm))
+        b = _mixed(b_cat, problem.B1, lam, "end_tangent")
+        return problem if lam == 1.0 else dataclasses.replace(problem, end_tangent=b)
 
     return at(0.0), at, 0.0, 1.0, "end tangent (homotopy parameter)"
 
 
+def arch_tangents(problem: RodProblem) -> tuple[np.ndarray, np.ndarray]:
+    """The clamp tangents (at s = 0 and 1, shape (3,) each) of the compressive catenary through the clamps
+    (Section 3.1, Eq. 16 with alpha = +1): the internal force s j - C0 = T t with T = -|s j - C0| < 0,
+    so t(s) = (C0 - s j)/|C0 - s j|.  Raises CatenaryError for a vertical or too long chord."""
+    from ..asymptotic.outer import catenary_constant
+
+    C0 = catenary_constant(problem.A0, problem.A1, CatenaryBranch.COMPRESSIVE)
+    tangents = [C0 - s * np.array([0.0, 1.0, 0.0]) for s in (0.0, 1.0)]
+    return tangents[0] / np.linalg.norm(tangents[0]), tangents[1] / np.linalg.norm(tangents[1])
+
+
+def _route_arch_tangents(problem: RodProblem, eps0: float):
+    """At epsilon = ``eps0``: from the compressive catenary's clamp tangents (an arch that needs no clamp
+    layer) to the problem's, B(lam) = normalise((1 - lam) B_arch + lam B) at both clamps, lam in [0, 1]."""
+    b0, b1 = arch_tangents(problem)
+    base = dataclasses.replace(problem, epsilon=eps0)
+
+    def at(lam: float) -> RodProblem:
+        if lam == 1.0:
+            return base
+        return dataclasses.replace(base, start_tangent=_mixed(b0, problem.B0, lam, "start_tangent"),
+                                   end_tangent=_mixed(b1, problem.B1, lam, "end_tangent"))
+
+    return at(0.0), at, 0.0, 1.0, "lam"
+
+
 HOMOTOPIES = {"epsilon": _route_epsilon, "twist": _route_twist, "tangent": _route_tangent}
+"""One-leg routes of :func:`reach`: problem -> (start problem, family, lam0, target, name)."""
+ROUTES = (*HOMOTOPIES, "arch")
+"""Every route of :func:`reach`; "arch" is the compressive branch's own two-leg route (:func:`_reach_arch`)."""
+
+_ARCH_EPSILONS = (0.3, 1.0)   # stiff rods (max(eps, value)) where the compressive branch is started
 
 
 def _show(name: str, value: float) -> str:
     return f"{value:.8g} rad ({math.degrees(value):.6g} deg)" if name == "phi1" else f"{value:.8g}"
+
+
+_Failure = tuple  # (Status, route, message, Branch | None)
+
+
+def _leg(family, start: RodSolution, lam0: float, target: float, name: str, route: str,
+         options: ContinuationOptions, shape: CatenaryBranch | None = None, context: str = ""):
+    """Follow one homotopy from ``start`` (a solution of ``family(lam0)``) to ``target``: returns
+    (branch, the solution at the target or None, the failure or None).  ``shape``: the catenary branch
+    (:func:`~.solver.branch_of`) every point must keep; the first point of the other shape ends the leg
+    with Status.NO_BRANCH, at the value of ``name`` where the chord height crosses zero.  ``context``
+    opens the failure's message (what the leg is)."""
+    from .solver import branch_of, chord_height
+
+    branch = follow(family, start, lam0, target, parameter=name, options=options)
+    points = branch.points
+    folds = branch.folds(name)
+    flip = None if shape is None else next((k for k, pt in enumerate(points) if branch_of(pt.solution) is not shape),
+                                          None)
+    if flip is not None and flip > 0 and (not folds or flip <= folds[0].index):
+        a, b = points[flip - 1], points[flip]
+        ha, hb = chord_height(a.solution), chord_height(b.solution)
+        crossing = a.lam + (b.lam - a.lam) * ha / (ha - hb) if ha != hb else b.lam
+        words = {CatenaryBranch.COMPRESSIVE: "concave-down", CatenaryBranch.TENSILE: "concave-up"}
+        return branch, None, (Status.NO_BRANCH, route,
+                              f"{context}the {words[shape]} equilibria followed in {name} from {_show(name, lam0)} change "
+                              f"shape (the chord height crosses zero, no fold) at {name} = {_show(name, crossing)} "
+                              f"before {_show(name, target)}", branch)
+    if branch.completed:
+        return branch, cast(RodSolution, points[-1].solution), None
+    if folds:
+        return branch, None, (Status.FOLD, route, f"{context}the branch in {name} from {_show(name, lam0)} turns back at "
+                              f"{name} = {_show(name, folds[0].value)} (a fold) before {_show(name, target)}", branch)
+    if branch.status is BranchStatus.TIME_BUDGET:
+        return branch, None, (Status.TIME_BUDGET, route, f"route {route}: the time budget ran out at {name} = "
+                              f"{_show(name, points[-1].lam)} on the way to {_show(name, target)}", branch)
+    return branch, None, (Status.CONTINUATION_FAILED, route, f"route {route}: {branch.status.name} ({branch.message})",
+                          branch)
+
+
+def _reach_arch(problem: RodProblem, start_solver: Callable, options: ContinuationOptions,
+                epsilon_start: RodSolution | None, remaining: Callable[[], float]):
+    """The compressive branch of ``problem``: (solution at the problem's epsilon or None, failures).
+
+    A compressive rod has no decaying clamp layer (the inner equations of Section 3.2 oscillate under
+    compression), so the branch is started where the rod is stiff: at eps0 = max(eps, 0.3) (then 1.0) a
+    concave-down solution (:func:`~.solver.branch_of`) from the bowed Hermite guess at the problem's
+    clamp tangents, else from the arch of the compressive catenary's own clamp tangents
+    (:func:`arch_tangents`, no layer to resolve) followed in those tangents to the problem's.  Then
+    epsilon is followed down to the problem's.  Each leg stops at a fold of its parameter (FOLD: in
+    epsilon the smallest epsilon at which this compressive equilibrium exists) or where the shape turns
+    concave up without one (NO_BRANCH).  ``epsilon_start``: a converged concave-down solution at a larger
+    epsilon (where the solver's own epsilon walk stalled) starts the epsilon leg instead.
+    """
+    from .solver import branch_of
+
+    compressive = CatenaryBranch.COMPRESSIVE
+    legs = dataclasses.replace(options, stop_at_fold=True)
+    failures: list[_Failure] = []
+    start = None
+    if epsilon_start is not None and epsilon_start.converged and branch_of(epsilon_start) is compressive \
+            and epsilon_start.problem.epsilon >= problem.epsilon:
+        start = epsilon_start
+    for eps0 in sorted({max(problem.epsilon, e) for e in _ARCH_EPSILONS}):
+        if start is not None:
+            break
+        if remaining() <= 0.0:
+            failures.append((Status.TIME_BUDGET, "arch", "route arch: the time budget ran out", None))
+            return None, failures
+        direct = start_solver(dataclasses.replace(problem, epsilon=eps0))
+        if direct.status is Status.SUCCESS and branch_of(direct) is compressive:
+            start = direct
+            break
+        try:
+            arch_problem, family, lam0, target, name = _route_arch_tangents(problem, eps0)
+        except (InputError, ValueError) as exc:   # CatenaryError is a ValueError: no catenary spans the chord
+            failures.append((Status.NO_BRANCH, "arch", f"route arch: no arch to start from ({exc})", None))
+            break
+        arch = start_solver(arch_problem)
+        if not (arch.status is Status.SUCCESS and branch_of(arch) is compressive):
+            failures.append((Status.NO_BRANCH, "arch", f"route arch: the arch of the compressive catenary's clamp "
+                             f"tangents at eps = {eps0:g} failed ({arch.status.name})", None))
+            continue
+        _, end, failure = _leg(family, arch, lam0, target, name, "arch", legs, compressive,
+                               context=f"at eps = {eps0:g}, from the compressive catenary's clamp tangents (lam = 0) "
+                                       f"to the problem's (lam = 1): ")
+        if failure is not None:
+            failures.append(failure)
+            continue
+        start = end
+    if start is None:
+        return None, failures
+    eps0 = start.problem.epsilon
+    if eps0 == problem.epsilon:
+        return start, failures
+    # epsilon steps in the W-norm of (y(0), C, Tw, eps): C grows like eps^2 on a stiff rod (~4 pi^2 eps^2
+    # at the buckling load), so the steps scale with |C| at the start
+    scale = max(1.0, float(np.linalg.norm(start.C)))
+    legs = dataclasses.replace(legs, step=legs.step * scale, max_step=legs.max_step * scale)
+    _, end, failure = _leg(lambda lam: dataclasses.replace(problem, epsilon=lam), start, eps0, problem.epsilon,
+                           "eps", "arch", legs, compressive)
+    if failure is not None:
+        failures.append(failure)
+    return end, failures
 
 
 def reach(problem: RodProblem, *, routes=("epsilon", "twist", "tangent"), options: ContinuationOptions | None = None,
@@ -230,20 +373,21 @@ def reach(problem: RodProblem, *, routes=("epsilon", "twist", "tangent"), option
     function, which must not recurse).  ``tol``, ``max_nodes``, ``stages``, ``max_iterations``: the
     solver options of the start and the final solve (the default ``options`` take ``stages`` and at
     most 12 of ``max_iterations``).  ``epsilon_start``: a converged solution of the problem at a larger
-    epsilon (where the solver's own epsilon walk stalled), the start of the epsilon route instead of
-    epsilon = 0.3.  ``time_budget`` [s]: no route or continuation step is started
-    after it (None: no limit).  Returns :class:`Reached`: SUCCESS with the solution; FOLD when a branch
-    turned back before the target (the message names the parameter and the value); TIME_BUDGET when
-    the time ran out first; else the status of the last failure (CONTINUATION_FAILED when a branch
-    stalled).
+    epsilon (where the solver's own epsilon walk stalled), the start of the epsilon route (and of the
+    arch route's epsilon leg) instead of epsilon = 0.3.  ``time_budget`` [s]: no route or continuation
+    step is started after it (None: no limit).  The route "arch" reaches the compressive branch
+    (:func:`_reach_arch`).  Returns :class:`Reached`: SUCCESS with the solution; FOLD when a branch
+    turned back before the target (the message names the parameter and the value); NO_BRANCH when the
+    compressive equilibria change shape before it; TIME_BUDGET when the time ran out first; else the
+    status of the last failure (CONTINUATION_FAILED when a branch stalled).
     """
     from .solver import solve
 
     if not isinstance(problem, RodProblem):
         raise InputError("problem", problem, "a heavyrod.RodProblem")
-    unknown = [r for r in routes if r not in HOMOTOPIES]
+    unknown = [r for r in routes if r not in ROUTES]
     if unknown or not routes:
-        raise InputError("routes", routes, f"a non-empty sequence of {', '.join(HOMOTOPIES)}")
+        raise InputError("routes", routes, f"a non-empty sequence of {', '.join(ROUTES)}")
     if options is None:
         options = ContinuationOptions(max_points=60, stages=stages, max_iterations=min(12, max_iterations))
     deadline = math.inf if time_budget is None else time.perf_counter() + time_budget
@@ -256,50 +400,48 @@ def reach(problem: RodProblem, *, routes=("epsilon", "twist", "tangent"), option
                      time_budget=max(remaining(), 1e-3), **kw)
 
     start_solver = start_solver or (lambda p: direct(p, tol=options.tol))
-    failures: list[tuple[Status, str, str, Branch | None]] = []
+    failures: list[_Failure] = []
     for route in routes:
         if remaining() <= 0.0:
             failures.append((Status.TIME_BUDGET, route, f"route {route}: not tried, the time budget ran out", None))
             break
-        given = epsilon_start if route == "epsilon" and epsilon_start is not None and epsilon_start.converged \
-            else None
-        try:
-            start_problem, family, lam0, target, name = HOMOTOPIES[route](problem) if given is None else \
-                _route_epsilon(problem, given.problem.epsilon)
-        except (InputError, ValueError) as exc:
-            failures.append((Status.CONTINUATION_FAILED, route, f"route {route}: not applicable ({exc})", None))
-            continue
-        if lam0 == target:
-            continue
-        start = start_solver(start_problem) if given is None else given
-        if not start.converged:
-            failures.append((start.status, route, f"route {route}: the start failed ({start.status.name})", None))
-            continue
         route_options = options if math.isinf(deadline) else dataclasses.replace(
             options, max_seconds=max(remaining(), 0.0) if options.max_seconds is None
             else min(options.max_seconds, max(remaining(), 0.0)))
-        branch = follow(family, start, lam0, target, parameter=name, options=route_options)
-        if branch.completed:
-            # the family is of RodProblems: its points are numerical RodSolutions
-            final = direct(problem, tol=tol, initial_guess=cast(RodSolution, branch.points[-1].solution))
-            if final.converged:
-                return Reached(Status.SUCCESS, final, route, branch,
-                               f"reached along {name} from {lam0:.6g} in {len(branch.points)} points")
-            failures.append((final.status, route, f"route {route}: the final solve failed ({final.status.name})",
-                             branch))
-            continue
-        folds = branch.folds(name)
-        if folds:
-            fold = folds[0]
-            failures.append((Status.FOLD, route, f"the branch in {name} from {_show(name, lam0)} turns back at "
-                             f"{name} = {_show(name, fold.value)} (a fold) before {_show(name, target)}", branch))
-        elif branch.status is BranchStatus.TIME_BUDGET:
-            failures.append((Status.TIME_BUDGET, route, f"route {route}: the time budget ran out at {name} = "
-                             f"{_show(name, branch.points[-1].lam)} on the way to {_show(name, target)}", branch))
+        if route == "arch":
+            end, arch_failures = _reach_arch(problem, start_solver, route_options, epsilon_start, remaining)
+            failures.extend(arch_failures)
+            if end is None:
+                continue
+            lam0, name, points, branch = None, "eps", None, None
         else:
-            failures.append((Status.CONTINUATION_FAILED, route,
-                             f"route {route}: {branch.status.name} ({branch.message})", branch))
+            given = epsilon_start if route == "epsilon" and epsilon_start is not None and epsilon_start.converged \
+                else None
+            try:
+                start_problem, family, lam0, target, name = HOMOTOPIES[route](problem) if given is None else \
+                    _route_epsilon(problem, given.problem.epsilon)
+            except (InputError, ValueError) as exc:
+                failures.append((Status.CONTINUATION_FAILED, route, f"route {route}: not applicable ({exc})", None))
+                continue
+            if lam0 == target:
+                continue
+            start = start_solver(start_problem) if given is None else given
+            if not start.converged:
+                failures.append((start.status, route, f"route {route}: the start failed ({start.status.name})", None))
+                continue
+            branch, end, failure = _leg(family, start, lam0, target, name, route, route_options)
+            if failure is not None:
+                failures.append(failure)
+                continue
+            points = len(branch.points)
+        final = direct(problem, tol=tol, initial_guess=end)
+        if final.converged:
+            how = "reached along the compressive branch from a stiff arch" if route == "arch" else \
+                f"reached along {name} from {lam0:.6g} in {points} points"
+            return Reached(Status.SUCCESS, final, route, branch, how)
+        failures.append((final.status, route, f"route {route}: the final solve failed ({final.status.name})", branch))
     if not failures:
         return Reached(Status.CONTINUATION_FAILED, None, None, None, "no homotopy applies to this problem")
-    status, route, message, failed = next((f for f in failures if f[0] is Status.FOLD), failures[-1])
+    status, route, message, failed = next((f for f in failures if f[0] is Status.FOLD),
+                                          next((f for f in failures if f[0] is Status.NO_BRANCH), failures[-1]))
     return Reached(status, None, route, failed, "; ".join(f[2] for f in failures))

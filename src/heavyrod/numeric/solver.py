@@ -35,7 +35,7 @@ from .mesh import graded_mesh
 from .solution import NumericSolution
 from .touchdown import solve_touchdown_problem
 
-__all__ = ["solve", "branch_of", "CONTINUATION_START", "HOMOTOPY_CURES"]
+__all__ = ["solve", "branch_of", "chord_height", "CONTINUATION_START", "HOMOTOPY_CURES"]
 
 CONTINUATION_START = 0.3       # epsilon where the Hermite guess starts the continuation
 _CONTINUATION_TOL = 1e-5       # accuracy of the intermediate continuation steps
@@ -107,19 +107,24 @@ def solve(problem: RodProblem | TouchdownProblem, *, tol: float = 1e-8, max_node
     stalled = None
     if result is None or result.status in NEWTON_FAILURES:
         result, stalled = _continuation(problem, notes, options, start + options.time_budget)
-    if homotopy and result.status in HOMOTOPY_CURES:
+    compressive = problem.branch is Branch.COMPRESSIVE
+    if homotopy and result.status in HOMOTOPY_CURES and not compressive:
         reached = _homotopy(problem, notes, options, start, stalled)
         if isinstance(reached, NumericSolution):
             return _reached(problem, reached, notes, start)
         result = dataclasses.replace(result, status=reached)
     solution = _finish(problem, result, notes, start, tol, throw=False)
-    if homotopy and solution.status is Status.WRONG_BRANCH:
-        # the requested branch from epsilon = 0.3 down: reached, or where it ends (a fold in epsilon;
-        # a compressive rod has no clamp layers at small epsilon, docs/continuation.md)
-        reached = _homotopy(problem, notes, options, start, None, routes=("epsilon",))
+    if homotopy and (solution.status is Status.WRONG_BRANCH or (compressive and solution.status in HOMOTOPY_CURES)):
+        # the requested branch where it certainly exists, followed to the problem: from epsilon = 0.3 down
+        # (tensile), from a stiff arch (compressive: no clamp layer at small epsilon); reached, or where
+        # it ends -- a fold, or (compressive) a change to the concave-up shape (docs/continuation.md)
+        reached = _homotopy(problem, notes, options, start, stalled if compressive else None,
+                            routes=("arch",) if compressive else ("epsilon",))
         if isinstance(reached, NumericSolution):
             return _reached(problem, reached, notes, start)
-        status = Status.FOLD if reached is Status.FOLD else Status.WRONG_BRANCH
+        # a compressive request says why the arch route stopped (a converged concave-up solution is no answer
+        # to it); a tensile one keeps WRONG_BRANCH unless its branch was seen to end
+        status = reached if compressive or reached in (Status.FOLD, Status.TIME_BUDGET) else solution.status
         solution = NumericSolution(problem, solution.result, status,
                                    dataclasses.replace(solution.diagnostics, notes=tuple(notes)))
     if throw and solution.status is not Status.SUCCESS:
@@ -264,11 +269,17 @@ def _finish(problem, result, notes, start, tol, throw) -> NumericSolution:
     return solution
 
 
-def branch_of(solution: RodSolution) -> Branch:
-    """Which branch a solution is on: tensile (concave up, Y below the chord in s on average) or
-    compressive (concave down, above it) -- the shape of the two catenaries of Section 3.1 (for a
-    tensile catenary t_y = (s - c_y)/|s j - C| increases along s, so Y(s) is convex)."""
+def chord_height(solution: RodSolution) -> float:
+    """The mean height of the rod above its chord, mean over s of Y(s) - (Y(0) + s (Y(1) - Y(0))), in
+    units of L: positive for a concave-down (compressive, arched) shape, negative for a concave-up
+    (tensile, sagging) one."""
     s = np.linspace(0.0, 1.0, 201)
     Y = solution.derivative(s, 0)[1]
-    sag = np.mean(Y - (Y[0] + s * (Y[-1] - Y[0])))
-    return Branch.TENSILE if sag <= 0.0 else Branch.COMPRESSIVE
+    return float(np.mean(Y - (Y[0] + s * (Y[-1] - Y[0]))))
+
+
+def branch_of(solution: RodSolution) -> Branch:
+    """Which branch a solution is on: tensile (concave up, Y below the chord in s on average) or
+    compressive (concave down, above it; :func:`chord_height` > 0) -- the shape of the two catenaries of
+    Section 3.1 (for a tensile catenary t_y = (s - c_y)/|s j - C| increases along s, so Y(s) is convex)."""
+    return Branch.TENSILE if chord_height(solution) <= 0.0 else Branch.COMPRESSIVE
