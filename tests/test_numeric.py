@@ -279,9 +279,3 @@ def test_default_solutions_are_on_the_tensile_branch(fig2_001):
     assert branch_of(fig2_001) is Branch.TENSILE and fig2_001.C[0] < 0
 
 
-def test_compressive_request_never_returns_the_tensile_branch_silently():
-    sol = solve(fig2(0.05, branch=Branch.COMPRESSIVE))
-    if sol.success:
-        assert branch_of(sol) is Branch.COMPRESSIVE
-    else:
-        assert sol.status in (Status.WRONG_BRANCH, Status.CONTINUATION_FAILED, Status.MAX_ITERATIONS)

@@ -149,6 +149,10 @@ def _summary(doc: dict) -> str:
              f"  clamp moments |M(0)| = {M0}   |M(1)| = {M1}",
              f"  max residual of Eq. (13) = {_fmt(doc['max_residual'])}   "
              f"error estimate = {_fmt(doc['error_estimate'])}"]
+    # a solve that ended in a fold or at the end of a branch says where (the note of the homotopy)
+    where = next((n for n in reversed(doc["notes"]) if n.startswith("homotopy: ")), None)
+    if not doc["converged"] and where is not None:
+        lines.insert(2, f"  {where}")
     return "\n".join(lines)
 
 

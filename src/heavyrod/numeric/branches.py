@@ -271,31 +271,33 @@ def _leg(family, start: RodSolution, lam0: float, target: float, name: str, rout
 
     branch = follow(family, start, lam0, target, parameter=name, options=options)
     points = branch.points
+    # the family is of RodProblems: its points are numerical RodSolutions
+    solutions = [cast(RodSolution, pt.solution) for pt in points]
     folds = branch.folds(name)
-    flip = None if shape is None else next((k for k, pt in enumerate(points) if branch_of(pt.solution) is not shape),
-                                          None)
-    if flip is not None and flip > 0 and (not folds or flip <= folds[0].index):
+    flip = None if shape is None else next((k for k, sol in enumerate(solutions) if branch_of(sol) is not shape), None)
+    if shape is not None and flip is not None and flip > 0 and (not folds or flip <= folds[0].index):
         a, b = points[flip - 1], points[flip]
-        ha, hb = chord_height(a.solution), chord_height(b.solution)
+        ha, hb = chord_height(solutions[flip - 1]), chord_height(solutions[flip])
         crossing = a.lam + (b.lam - a.lam) * ha / (ha - hb) if ha != hb else b.lam
-        words = {CatenaryBranch.COMPRESSIVE: "concave-down", CatenaryBranch.TENSILE: "concave-up"}
+        words = "concave-down" if shape is CatenaryBranch.COMPRESSIVE else "concave-up"
         return branch, None, (Status.NO_BRANCH, route,
-                              f"{context}the {words[shape]} equilibria followed in {name} from {_show(name, lam0)} change "
+                              f"{context}the {words} equilibria followed in {name} from {_show(name, lam0)} change "
                               f"shape (the chord height crosses zero, no fold) at {name} = {_show(name, crossing)} "
                               f"before {_show(name, target)}", branch)
     if branch.completed:
-        return branch, cast(RodSolution, points[-1].solution), None
+        return branch, solutions[-1], None
     if folds:
-        return branch, None, (Status.FOLD, route, f"{context}the branch in {name} from {_show(name, lam0)} turns back at "
-                              f"{name} = {_show(name, folds[0].value)} (a fold) before {_show(name, target)}", branch)
+        return branch, None, (Status.FOLD, route, f"{context}the branch in {name} from {_show(name, lam0)} turns back "
+                              f"at {name} = {_show(name, folds[0].value)} (a fold) before {_show(name, target)}", branch)
     if branch.status is BranchStatus.TIME_BUDGET:
         return branch, None, (Status.TIME_BUDGET, route, f"route {route}: the time budget ran out at {name} = "
                               f"{_show(name, points[-1].lam)} on the way to {_show(name, target)}", branch)
-    return branch, None, (Status.CONTINUATION_FAILED, route, f"route {route}: {branch.status.name} ({branch.message})",
-                          branch)
+    return branch, None, (Status.CONTINUATION_FAILED, route, f"{context}route {route}: {branch.status.name} at "
+                          f"{name} = {_show(name, points[-1].lam)} on the way to {_show(name, target)} "
+                          f"({branch.message})", branch)
 
 
-def _reach_arch(problem: RodProblem, start_solver: Callable, options: ContinuationOptions,
+def _reach_arch(problem: RodProblem, start_solver: Callable, resolve: Callable, options: ContinuationOptions,
                 epsilon_start: RodSolution | None, remaining: Callable[[], float]):
     """The compressive branch of ``problem``: (solution at the problem's epsilon or None, failures).
 
@@ -303,11 +305,14 @@ def _reach_arch(problem: RodProblem, start_solver: Callable, options: Continuati
     compression), so the branch is started where the rod is stiff: at eps0 = max(eps, 0.3) (then 1.0) a
     concave-down solution (:func:`~.solver.branch_of`) from the bowed Hermite guess at the problem's
     clamp tangents, else from the arch of the compressive catenary's own clamp tangents
-    (:func:`arch_tangents`, no layer to resolve) followed in those tangents to the problem's.  Then
-    epsilon is followed down to the problem's.  Each leg stops at a fold of its parameter (FOLD: in
-    epsilon the smallest epsilon at which this compressive equilibrium exists) or where the shape turns
-    concave up without one (NO_BRANCH).  ``epsilon_start``: a converged concave-down solution at a larger
-    epsilon (where the solver's own epsilon walk stalled) starts the epsilon leg instead.
+    (:func:`arch_tangents`, no layer to resolve) followed in those tangents to the problem's -- under
+    a specified torque (the problem's, or Tw = 0), whose system has no Euler-angle chart to switch as a
+    tangent passes the vertical, then, for a rotation condition, in phi1 to the problem's.  Then epsilon
+    is followed down to the problem's.  Each leg stops at a fold of its parameter (FOLD: in epsilon, the
+    smallest epsilon at which this compressive equilibrium exists) or where the shape turns concave up
+    without one (NO_BRANCH).  ``epsilon_start``: a converged concave-down solution at a larger epsilon
+    (where the solver's own epsilon walk stalled) starts the epsilon leg instead.  ``start_solver(p)``
+    solves a start from its own guess, ``resolve(p, initial_guess=...)`` from a solution of a neighbouring problem.
     """
     from .solver import branch_of
 
@@ -324,23 +329,28 @@ def _reach_arch(problem: RodProblem, start_solver: Callable, options: Continuati
         if remaining() <= 0.0:
             failures.append((Status.TIME_BUDGET, "arch", "route arch: the time budget ran out", None))
             return None, failures
-        direct = start_solver(dataclasses.replace(problem, epsilon=eps0))
+        at = dataclasses.replace(problem, epsilon=eps0)
+        direct = start_solver(at)
         if direct.status is Status.SUCCESS and branch_of(direct) is compressive:
             start = direct
             break
+        where = f"at eps = {eps0:g}, "
+        torque = dataclasses.replace(problem, twist=SpecifiedTorque(problem.given_total_twist or 0.0))
         try:
-            arch_problem, family, lam0, target, name = _route_arch_tangents(problem, eps0)
+            arch_problem, family, lam0, target, name = _route_arch_tangents(torque, eps0)
         except (InputError, ValueError) as exc:   # CatenaryError is a ValueError: no catenary spans the chord
             failures.append((Status.NO_BRANCH, "arch", f"route arch: no arch to start from ({exc})", None))
             break
         arch = start_solver(arch_problem)
         if not (arch.status is Status.SUCCESS and branch_of(arch) is compressive):
-            failures.append((Status.NO_BRANCH, "arch", f"route arch: the arch of the compressive catenary's clamp "
-                             f"tangents at eps = {eps0:g} failed ({arch.status.name})", None))
+            failures.append((Status.NO_BRANCH, "arch", f"route arch: {where}the arch of the compressive catenary's "
+                             f"clamp tangents failed ({arch.status.name})", None))
             continue
         _, end, failure = _leg(family, arch, lam0, target, name, "arch", legs, compressive,
-                               context=f"at eps = {eps0:g}, from the compressive catenary's clamp tangents (lam = 0) "
-                                       f"to the problem's (lam = 1): ")
+                               context=f"{where}from the compressive catenary's clamp tangents (lam = 0) to the "
+                                       f"problem's (lam = 1): ")
+        if failure is None and end is not None and problem.rotation_specified:
+            end, failure = _rotation_leg(at, end, resolve, legs, where)
         if failure is not None:
             failures.append(failure)
             continue
@@ -359,6 +369,24 @@ def _reach_arch(problem: RodProblem, start_solver: Callable, options: Continuati
     if failure is not None:
         failures.append(failure)
     return end, failures
+
+
+def _rotation_leg(problem: RodProblem, solution: RodSolution, resolve: Callable, options: ContinuationOptions,
+                  where: str):
+    """From ``solution`` (the problem's geometry under a specified torque) to the problem's rotation
+    condition: the same equilibrium under rotation control (its own phi1), then phi1 followed to the
+    problem's.  Returns (the solution or None, the failure or None)."""
+    rotated = _controlled(solution, "rotation", resolve)
+    if not rotated.converged:
+        return None, (Status.NO_BRANCH, "arch", f"route arch: {where}the arch under rotation control failed "
+                      f"({rotated.status.name})", None)
+    phi0 = phi1_of(rotated)
+    target = _twist(problem, "phi1")
+    if phi0 == target:
+        return rotated, None
+    _, end, failure = _leg(lambda lam: dataclasses.replace(problem, twist=SpecifiedRotation(lam)), rotated, phi0,
+                           target, "phi1", "arch", options, CatenaryBranch.COMPRESSIVE, context=where)
+    return end, failure
 
 
 def reach(problem: RodProblem, *, routes=("epsilon", "twist", "tangent"), options: ContinuationOptions | None = None,
@@ -409,7 +437,9 @@ def reach(problem: RodProblem, *, routes=("epsilon", "twist", "tangent"), option
             options, max_seconds=max(remaining(), 0.0) if options.max_seconds is None
             else min(options.max_seconds, max(remaining(), 0.0)))
         if route == "arch":
-            end, arch_failures = _reach_arch(problem, start_solver, route_options, epsilon_start, remaining)
+            end, arch_failures = _reach_arch(problem, start_solver,
+                                             lambda p, **kw: direct(p, tol=options.tol, **kw),
+                                             route_options, epsilon_start, remaining)
             failures.extend(arch_failures)
             if end is None:
                 continue
