@@ -74,15 +74,15 @@ def test_compressive_solutions_are_concave_down_and_match_an_independent_solver(
     assert_allclose(sol.derivative(s, 1)[:2], np.vstack([np.cos(theta), np.sin(theta)]), atol=1e-6)
 
 
-@pytest.mark.parametrize("step, predictor", [(0.1, None), (0.03, None), (0.05, Tangent())])
-def test_the_fold_in_epsilon_is_a_fold(arch_03, reference_fold, step, predictor):
+@pytest.mark.parametrize("step, predictor, points", [(0.1, None, 25), (0.03, None, 60), (0.05, Tangent(), 35)])
+def test_the_fold_in_epsilon_is_a_fold(arch_03, reference_fold, step, predictor, points):
     """The located fold does not move under step refinement or another predictor, agrees with the
     independent solver, and eps decreases before it and increases after it (the eps component of the
     branch tangent changes sign there); the shape stays concave down through it."""
     kw = {} if predictor is None else {"predictor": predictor}
     branch = follow_problem(arch_03, "eps", 0.05, stability=None,
-                            options=ContinuationOptions(step=step, max_step=4 * step, max_points=200, locate_tol=1e-5,
-                                                        stop_at_fold=True, **kw))
+                            options=ContinuationOptions(step=step, max_step=4 * step, max_points=points, locate_tol=1e-5,
+                                                        **kw))
     folds = branch.folds("eps")
     assert len(folds) == 1
     fold = folds[0]
@@ -130,7 +130,7 @@ def test_the_arch_is_unstable_and_exchanges_stability_at_the_fold(arch_03):
     from heavyrod.stability import assess
 
     branch = follow_problem(arch_03, "eps", 0.05, stability=None,
-                            options=ContinuationOptions(step=0.1, max_step=0.4, max_points=40, stop_at_fold=True))
+                            options=ContinuationOptions(step=0.1, max_step=0.4, max_points=20))
     fold = branch.folds("eps")[0].index
     before, after = assess(branch.points[fold - 2].solution), assess(branch.points[-1].solution)
     assert before.resolved and after.resolved

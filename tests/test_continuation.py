@@ -85,16 +85,6 @@ def test_bratu_fold_at_its_closed_form_value(predictor):
     assert_allclose(slopes[-1], 2 * (theta / 2) * math.tanh(theta / 4), rtol=1e-7)
 
 
-def test_stop_at_fold_ends_the_branch_just_past_it():
-    options = ContinuationOptions(step=0.3, max_points=40, tol=1e-9, locate_tol=1e-6, stop_at_fold=True)
-    branch = follow(Bratu, _bratu_start(), 0.5, 4.0, parameter="lam", options=options)
-    folds = branch.folds("lam")
-    assert branch.status is BranchStatus.FOLD and not branch.success and len(folds) == 1
-    assert_allclose(folds[0].value, bratu_critical(), rtol=1e-9)
-    # the fold is located in the window of the last three regular points: at most two lie past it
-    assert branch.points[-1].lam < folds[0].value and len(branch.points) - 1 - folds[0].index <= 2
-
-
 def test_milestone_hits_the_target_exactly():
     branch = follow(Bratu, _bratu_start(), 0.5, 2.0, parameter="lam",
                     options=ContinuationOptions(step=0.2, tol=1e-9))

@@ -317,7 +317,9 @@ def _reach_arch(problem: RodProblem, start_solver: Callable, resolve: Callable, 
     from .solver import branch_of
 
     compressive = CatenaryBranch.COMPRESSIVE
-    legs = dataclasses.replace(options, stop_at_fold=True)
+    # every leg is followed past a fold (the branch may turn again and still reach the target): FOLD only
+    # when it does not
+    legs = options
     failures: list[_Failure] = []
     start = None
     if epsilon_start is not None and epsilon_start.converged and branch_of(epsilon_start) is compressive \

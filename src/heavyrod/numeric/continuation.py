@@ -210,8 +210,6 @@ class ContinuationOptions:
     predictor : :class:`Secant` (default) or :class:`Tangent`.
     max_seconds : wall-clock budget of the run (None: none); checked before every step, past it the
         branch stops with status TIME_BUDGET (a step under way is finished, not interrupted).
-    stop_at_fold : stop (status FOLD) once a fold of lam itself is located: a homotopy that must reach
-        the target learns all it needs there, and the branch beyond it heads away from the target.
     """
 
     step: float = 0.1
@@ -229,7 +227,6 @@ class ContinuationOptions:
     locate_tol: float = 1e-4
     predictor: Predictor = field(default_factory=Secant)
     max_seconds: float | None = None
-    stop_at_fold: bool = False
 
     def __post_init__(self):
         for name in ("step", "min_step", "max_step", "tol", "parameter_weight", "locate_tol"):
@@ -248,8 +245,6 @@ class ContinuationOptions:
             raise InputError("max_seconds", self.max_seconds, "None or a number of seconds >= 0")
         if not callable(getattr(self.predictor, "tangent", None)):
             raise InputError("predictor", self.predictor, "Secant() or Tangent()")
-        if not isinstance(self.stop_at_fold, bool):
-            raise InputError("stop_at_fold", self.stop_at_fold, "True or False")
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -268,8 +263,6 @@ class BranchStatus(enum.Enum):
     START_FAILED = "The starting solution is not a converged solution of the starting problem."
     TIME_BUDGET = ("The time budget (max_seconds) ran out before the requested value; raise it, or "
                    "continue from the last point.")
-    FOLD = ("The branch turned back (a fold of the parameter) before the requested value; it was stopped "
-            "there (stop_at_fold).")
 
     @property
     def success(self) -> bool:
@@ -583,9 +576,6 @@ class _Engine:
                 continue
             self.append(self.assess(new))
             self.events()
-            if opts.stop_at_fold and any(sp.kind == "fold" and sp.parameter == self.parameter
-                                         for sp in self.special):
-                return self.finish(BranchStatus.FOLD)
             factor = min(2.0, max(0.5, math.sqrt(opts.target_iterations / max(new.result.iterations, 1))))
             ds = min(opts.max_step, max(opts.min_step, ds * factor))
         return self.finish(BranchStatus.MAX_POINTS)
