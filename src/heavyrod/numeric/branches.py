@@ -7,8 +7,10 @@ extrema are the folds of the other twist control (Tw under rotation control, phi
 control; Maddocks 1987) and the stability verdict of :mod:`heavyrod.stability` when it is available.
 
 :func:`reach` solves a problem that a direct solve cannot, along a homotopy from an easy one (a larger
-epsilon, no twist, the near-catenary end tangent), and says :attr:`~heavyrod.solution.Status.FOLD`, with
-the parameter and the value, when the branch turns back before the target.
+epsilon, no twist, the near-catenary end tangent; for the compressive branch a stiff arch, followed down
+in epsilon), and says :attr:`~heavyrod.solution.Status.FOLD`, with the parameter and the value, when the
+branch turns back before the target (:attr:`~heavyrod.solution.Status.NO_BRANCH` when the compressive
+equilibria turn concave up first).
 """
 from __future__ import annotations
 

@@ -13,7 +13,10 @@ a-posteriori checks (:func:`heavyrod.solution.check_solution`).  When Newton fai
 equilibria from an easy problem (a larger epsilon, no twist, the near-catenary end tangent) with the
 pseudo-arclength engine of :mod:`.continuation`; a branch that turns back before the problem ends the
 solve with Status.FOLD and the parameter value in the notes, one that runs out of ``time_budget`` with
-Status.TIME_BUDGET.
+Status.TIME_BUDGET.  A compressive request (concave down, Section 3.1: no decaying clamp layer, hence no
+asymptotic start) that does not converge to that shape directly takes the arch route of
+:func:`~.branches.reach` instead: the branch started on a stiff rod and followed down in epsilon, ending
+in SUCCESS, FOLD (the smallest epsilon of that equilibrium) or NO_BRANCH (its shape turns concave up).
 """
 from __future__ import annotations
 
