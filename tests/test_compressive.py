@@ -7,6 +7,7 @@ The planar geometry: A1 = (0.75, 0.2, 0), both clamp tangents i (horizontal), ph
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 import sys
@@ -81,8 +82,8 @@ def test_the_fold_in_epsilon_is_a_fold(arch_03, reference_fold, step, predictor,
     branch tangent changes sign there); the shape stays concave down through it."""
     kw = {} if predictor is None else {"predictor": predictor}
     branch = follow_problem(arch_03, "eps", 0.05, stability=None,
-                            options=ContinuationOptions(step=step, max_step=4 * step, max_points=points, locate_tol=1e-5,
-                                                        **kw))
+                            options=ContinuationOptions(step=step, max_step=4 * step, max_points=points,
+                                                        locate_tol=1e-5, **kw))
     folds = branch.folds("eps")
     assert len(folds) == 1
     fold = folds[0]
@@ -175,3 +176,22 @@ def test_campaign_compressive_requests_end_with_a_verdict(case):
     else:
         where = sol.diagnostics.notes[-1]
         assert "turns back at" in where or "change shape" in where, where
+
+
+def test_a_fold_before_the_shape_changes_bounds_the_compressive_branch():
+    """An S-shaped branch: the arch of A1 = (0.75, 0.2, 0.1) between (nearly) the compressive catenary's
+    clamp tangents turns back in eps, climbs, turns concave up and comes down past the requested eps on
+    the other shape.  The answer is the first fold (the concave-down family ends there), never the
+    concave-up solution at the target; just above the fold the compressive solve converges."""
+    base = hr.RodProblem.from_angles(0.3, (0.75, 0.2, 0.1), 0.0, 0.0, branch=COMPRESSIVE)
+    b0, b1 = arch_tangents(base)
+    start_tangent = 0.7 * b0 + 0.3 * np.array([1.0, 0.0, 0.0])
+    start_tangent /= np.linalg.norm(start_tangent)
+    problem = dataclasses.replace(base, epsilon=0.08, start_tangent=tuple(start_tangent), end_tangent=tuple(b1),
+                                  twist=hr.SpecifiedRotation(0.3))
+    sol = hr.solve(problem)
+    assert sol.status is hr.Status.FOLD
+    value = float(re.search(r"turns back at eps = ([0-9.eE+-]+)", sol.diagnostics.notes[-1]).group(1))
+    assert 0.08 < value < 0.09
+    above = hr.solve(dataclasses.replace(problem, epsilon=1.001 * value))
+    assert above.status is hr.Status.SUCCESS and branch_of(above) is COMPRESSIVE and above.C[0] > 0.0

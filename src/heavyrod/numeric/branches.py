@@ -266,9 +266,9 @@ def _leg(family, start: RodSolution, lam0: float, target: float, name: str, rout
          options: ContinuationOptions, shape: CatenaryBranch | None = None, context: str = ""):
     """Follow one homotopy from ``start`` (a solution of ``family(lam0)``) to ``target``: returns
     (branch, the solution at the target or None, the failure or None).  ``shape``: the catenary branch
-    (:func:`~.solver.branch_of`) every point must keep; the first point of the other shape ends the leg
-    with Status.NO_BRANCH, at the value of ``name`` where the chord height crosses zero.  ``context``
-    opens the failure's message (what the leg is)."""
+    (:func:`~.solver.branch_of`) every point must keep; the first point of the other shape ends the leg:
+    with Status.FOLD at the first fold of ``name`` before it, else with Status.NO_BRANCH at the value of
+    ``name`` where the chord height crosses zero.  ``context`` opens the failure's message."""
     from .solver import branch_of, chord_height
 
     branch = follow(family, start, lam0, target, parameter=name, options=options)
@@ -277,7 +277,17 @@ def _leg(family, start: RodSolution, lam0: float, target: float, name: str, rout
     solutions = [cast(RodSolution, pt.solution) for pt in points]
     folds = branch.folds(name)
     flip = None if shape is None else next((k for k, sol in enumerate(solutions) if branch_of(sol) is not shape), None)
-    if shape is not None and flip is not None and flip > 0 and (not folds or flip <= folds[0].index):
+
+    def fold(value: float):
+        return branch, None, (Status.FOLD, route, f"{context}the branch in {name} from {_show(name, lam0)} turns "
+                              f"back at {name} = {_show(name, value)} (a fold) before {_show(name, target)}", branch)
+
+    if shape is not None and flip is not None and flip > 0:
+        # the family keeps the shape only up to ``flip``: a fold before it bounds the family (it may turn
+        # again and change shape beyond, as on an S-shaped branch), else the shape changes without one
+        turned = [f for f in folds if f.index < flip]
+        if turned:
+            return fold(turned[0].value)
         a, b = points[flip - 1], points[flip]
         ha, hb = chord_height(solutions[flip - 1]), chord_height(solutions[flip])
         crossing = a.lam + (b.lam - a.lam) * ha / (ha - hb) if ha != hb else b.lam
@@ -289,8 +299,7 @@ def _leg(family, start: RodSolution, lam0: float, target: float, name: str, rout
     if branch.completed:
         return branch, solutions[-1], None
     if folds:
-        return branch, None, (Status.FOLD, route, f"{context}the branch in {name} from {_show(name, lam0)} turns back "
-                              f"at {name} = {_show(name, folds[0].value)} (a fold) before {_show(name, target)}", branch)
+        return fold(folds[0].value)
     if branch.status is BranchStatus.TIME_BUDGET:
         return branch, None, (Status.TIME_BUDGET, route, f"route {route}: the time budget ran out at {name} = "
                               f"{_show(name, points[-1].lam)} on the way to {_show(name, target)}", branch)
