@@ -12,7 +12,7 @@ parameters, ``n + k`` boundary conditions), with the calling convention of
 2. Residual: stage equations ``Y_ij - y_i - h_i sum_l A_jl F_il = 0`` and continuity
    ``y_(i+1) - y_i - h_i sum_j b_j F_ij = 0`` with ``F_ij = f(x_i + c_j h_i, Y_ij, p)``.
 3. Newton with condensation: the linearised stage equations are eliminated interval by interval
-   (compiled kernels in :mod:`._kernels`; states that do not enter f, such as quadratures, drop out of
+   (kernels in :mod:`._kernels`, vectorised over the intervals; states that do not enter f, such as quadratures, drop out of
    the dense per-interval solve, and so do kinematic states, no two of which are coupled, such as the
    rod's tangent with t' = ell w/eps: their stage corrections are explicit), leaving a block-bidiagonal system in the mesh corrections ``dy_i``
    and ``dp`` (drawn below).  With separated boundary conditions it is banded once ``dp`` is carried
@@ -46,6 +46,7 @@ import numpy as np
 from scipy.linalg.lapack import dgbsv as _gbsv
 
 from ..solution import Status
+from ._kernels import band_system, condense, evaluate, recover, state_roles
 
 __all__ = ["GaussLegendre", "CollocationResult", "CollocationPolynomial", "solve_collocation",
            "refine_mesh"]
@@ -112,7 +113,7 @@ class CollocationPolynomial:
     Attributes: ``x`` mesh, shape (N+1,); ``y`` mesh values, shape (n, N+1); ``F`` the derivatives at
     the Gauss points, shape (N, s, n); ``tableau``.  On interval i, with theta = (x - x_i)/h_i,
     ``u = y_i + h_i sum_l (int_0^theta L_l) F_il``, stored as monomial coefficients in theta
-    (shape (n, N, s+1)) and evaluated by Horner's rule (:func:`._kernels.evaluate`).
+    (shape (s+1, n, N)) and evaluated by Horner's rule (:func:`._kernels.evaluate`).
     """
 
     x: np.ndarray
@@ -123,21 +124,19 @@ class CollocationPolynomial:
     def __post_init__(self):
         h = np.diff(self.x)
         s = self.tableau.stages
-        PF = np.einsum("ml,iln->nim", self.tableau.P, self.F)                   # (n, N, s)
-        coef = np.empty((self.y.shape[0], h.size, s + 1))                        # (n, N, s+1)
-        coef[:, :, 0] = self.y[:, :-1]
-        coef[:, :, 1:] = h[None, :, None] * PF / np.arange(1, s + 1)
+        PF = (self.tableau.P @ self.F).transpose(1, 2, 0)                      # (s, n, N): sum_l P_ml F_il
+        coef = np.empty((s + 1, self.y.shape[0], h.size))                        # (s+1, n, N)
+        coef[0] = self.y[:, :-1]
+        coef[1:] = h * PF / np.arange(1, s + 1)[:, None, None]
         object.__setattr__(self, "_coef", coef)
-        object.__setattr__(self, "x", _kernel_array(self.x))
+        object.__setattr__(self, "x", np.asarray(self.x, float))
 
     def __call__(self, x, nu: int = 0, components=slice(None)) -> np.ndarray:
         """d^nu y/dx^nu at ``x`` (shape (m,)) -> shape (n, m); ``components`` selects rows of y."""
         if nu not in (0, 1, 2):
             raise ValueError(f"nu must be 0, 1 or 2, got {nu}")
-        from ._kernels import evaluate   # Horner's rule on each point's interval, compiled
-
-        x = _kernel_array(np.atleast_1d(np.asarray(x, float)).ravel())
-        rows = _kernel_array(np.atleast_1d(np.arange(self.y.shape[0])[components]), np.int64)
+        x = np.atleast_1d(np.asarray(x, float)).ravel()
+        rows = None if components == slice(None) else np.atleast_1d(np.arange(self.y.shape[0])[components])
         return evaluate(self._coef, self.x, x, nu, rows)
 
 
@@ -280,8 +279,8 @@ def _residual(prob, x, z: _State, tab):
     xs, h = _stage_points(x, tab)
     N, s = xs.shape
     F = prob.f(xs.ravel(), z.Y.reshape(N * s, prob.n), z.p).reshape(N, s, prob.n)
-    G = z.Y - z.y[:-1, None, :] - h[:, None, None] * np.einsum("jl,iln->ijn", tab.A, F)
-    H = z.y[1:] - z.y[:-1] - h[:, None] * np.einsum("j,ijn->in", tab.b, F)
+    G = z.Y - z.y[:-1, None, :] - h[:, None, None] * (tab.A @ F)          # sum_l A_jl F_il
+    H = z.y[1:] - z.y[:-1] - h[:, None] * (tab.b @ F)                      # sum_j b_j F_ij
     B = prob.bcv(z.y[0], z.y[-1], z.p)
     return G, H, B, F
 
@@ -330,12 +329,9 @@ def _solve_condensed(Ba, Bb, Bp, Gamma, Phi, rb, r):
     right = ~left
     if np.any(Ba[right] != 0.0):
         return _solve_sparse(Ba, Bb, Bp, Gamma, Phi, rb, r)
-    from ._kernels import band_system
-
     N, n, k = Phi.shape
-    ab, rhs, lo, up = band_system(*map(_kernel_array, (Gamma, Phi, np.concatenate([Ba[left], Bp[left]], axis=1),
-                                                        np.concatenate([Bb[right], Bp[right]], axis=1), r,
-                                                        rb[left], rb[right])))
+    ab, rhs, lo, up = band_system(Gamma, Phi, np.concatenate([Ba[left], Bp[left]], axis=1),
+                                  np.concatenate([Bb[right], Bp[right]], axis=1), r, rb[left], rb[right])
     _, _, zsol, info = _gbsv(lo, up, ab.T, rhs[:, None], overwrite_ab=1, overwrite_b=1)
     if info != 0:
         raise np.linalg.LinAlgError(f"gbsv: {'singular matrix' if info > 0 else 'illegal argument'} ({info})")
@@ -370,33 +366,16 @@ def _newton_correction(prob, x, z: _State, tab, G, H, B, F) -> _State:
     N, s = xs.shape
     n, k = prob.n, prob.k
     Jy, Jp = prob.jac(xs.ravel(), z.Y.reshape(N * s, n), z.p, F.reshape(N * s, n))
-    # one compiled signature: C-contiguous, writable float64 arrays and int64 index arrays
-    Jy = _kernel_array(Jy).reshape(N, s, n, n)
-    Jp = _kernel_array(Jp).reshape(N, s, n, k)
+    # point-major copies: the kernels' batched products run over contiguous per-point matrices
+    Jy = np.ascontiguousarray(Jy).reshape(N, s, n, n)
+    Jp = np.ascontiguousarray(Jp).reshape(N, s, n, k)
     D, Q, kinematic = _state_roles(Jy)
-    G, h = _kernel_array(G), _kernel_array(h)
-    # numba loads its target and the cached kernels (about 0.5 s) on this first use, not at import
-    from ._kernels import condense, recover
-
-    Gamma, Phi, Kg, W = condense(Jy, Jp, G, h, _kernel_tableau(tab.stages, "A"), _kernel_tableau(tab.stages, "b"),
-                                 D, kinematic)
+    P = np.concatenate([D[kinematic == 0], D[kinematic == 1]])     # the coupled states, then the kinematic ones
+    Gamma, Phi, Kg, W = condense(Jy, Jp, G, h, tab.A, tab.b, P, int(kinematic.sum()))
     Ba, Bb, Bp = prob.bcj(z.y[0], z.y[-1], z.p, B)
     dy, dp = _solve_condensed(Ba, Bb, Bp, Gamma, Phi, -B, -H - Kg)
-    dy, dp = _kernel_array(dy), _kernel_array(dp)
-    dY = recover(W, Jy, Jp, G, h, _kernel_tableau(tab.stages, "A"), D, Q, dy, dp)
+    dY = recover(W, Jy, Jp, G, h, tab.A, P, Q, dy, dp)
     return _State(dy, dY, dp)
-
-
-def _kernel_array(a, dtype=np.float64) -> np.ndarray:
-    """``a`` as the kernels' signatures take it: C-contiguous and writable, of ``dtype`` (copied if need be)."""
-    a = np.asarray(a, dtype=dtype)
-    return a if a.flags.c_contiguous and a.flags.writeable else np.array(a, order="C")
-
-
-@lru_cache(maxsize=None)
-def _kernel_tableau(stages: int, name: str) -> np.ndarray:
-    """A or b of the tableau as a writable C-contiguous copy (the kernels' signature)."""
-    return np.array(getattr(GaussLegendre(stages), name), dtype=np.float64, order="C")
 
 
 def _state_roles(Jy) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -405,8 +384,6 @@ def _state_roles(Jy) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     it is kinematic, else 0 (:func:`._kernels.state_roles`: chosen greedily in the order of D such that
     df_a/dy_b = 0 for every pair (a, b) of them, a = b included; their stage corrections are then
     explicit)."""
-    from ._kernels import state_roles
-
     return state_roles(Jy)
 
 
