@@ -11,18 +11,21 @@ parameter, no traceback), 3 not converged (outputs are still written).
 """
 from __future__ import annotations
 
+import dataclasses
 import functools
 import importlib
 import importlib.util
+import re
 import sys
+from pathlib import Path
 
 import typer
 from typer.core import TyperCommand, TyperGroup
 
 try:  # typer >= 0.2x vendors click as typer._click
-    from typer._click.exceptions import UsageError
+    from typer._click.exceptions import BadParameter, UsageError
 except ImportError:  # pragma: no cover - older typer on the real click
-    from click.exceptions import UsageError
+    from click.exceptions import BadParameter, UsageError
 
 from ..errors import InputError
 
@@ -85,6 +88,9 @@ class OneLineUsageGroup(TyperGroup):
         finally:
             self._listing = False
 
+    def get_params(self, ctx):
+        return _with_plain_coercion(super().get_params(ctx))
+
     def parse_args(self, ctx, args):
         if not args:
             return super().parse_args(ctx, args)
@@ -123,13 +129,136 @@ def _load_command(name: str, module: str):
 class OneLineUsageErrors(TyperCommand):
     """Command class (``@app.command(cls=OneLineUsageErrors)``): a flag that click cannot parse (a
     non-number for a float, a missing value, an unknown option) is one line on stderr and exit 2, like
-    an InputError, instead of click's multi-line usage panel."""
+    an InputError, instead of click's multi-line usage panel.  Values of plain types are converted
+    without pydantic (:func:`_plain_coercion`)."""
+
+    def get_params(self, ctx):
+        return _with_plain_coercion(super().get_params(ctx))
 
     def parse_args(self, ctx, args):
         try:
             return super().parse_args(ctx, args)
         except UsageError as exc:
             _usage_error_exit(exc)
+
+
+def _with_plain_coercion(params: list) -> list:
+    for param in params:
+        _plain_coercion(param)
+    return params
+
+
+def _plain_coercion(param) -> None:
+    """Give a command-line parameter of a plain type (str, int, float, bool, Path, or a tuple or list
+    of them, without bounds, choices, files or a parser) a converter that does not need pydantic.
+
+    typer >= 0.2x converts every value with a pydantic ``TypeAdapter`` built per parameter on first
+    use: importing pydantic and building the adapters costs about 0.1 s of every command's start-up.
+    The conversion is the same (Python's own ``float``/``int``/``Path``; typer's path checks); a
+    parameter of another kind, or a typer without this hook, keeps typer's own conversion."""
+    try:
+        from typer._coercion import RuntimeParam
+    except ImportError:   # pragma: no cover - a typer without runtime coercion objects
+        return
+    descriptor = getattr(param, "type_descriptor", None)
+    if getattr(param, "_runtime_param", True) is not None or descriptor is None:
+        return
+    info = descriptor.parameter_info
+    if (descriptor.file_annotation is not None or descriptor.is_choice or info.parser is not None
+            or info.min is not None or info.max is not None or getattr(info, "path_type", None) is not None):
+        return
+    annotation = descriptor.annotation
+    origin, args = getattr(annotation, "__origin__", None), getattr(annotation, "__args__", ())
+    if origin in (tuple, list):
+        if not args or Ellipsis in args or not all(a in _PLAIN for a in args):
+            return
+        leaves = tuple(_PLAIN[a] for a in args)
+    elif annotation in _PLAIN:
+        leaves = (_PLAIN[annotation],)
+    else:
+        return
+    param._runtime_param = _plain_runtime_param(RuntimeParam)(info, annotation, origin, leaves)
+
+
+def _plain_runtime_param(base):
+    """The RuntimeParam subclass (built once, on typer's base class) of :func:`_plain_coercion`."""
+    if _PLAIN_PARAM:
+        return _PLAIN_PARAM[0]
+
+    @dataclasses.dataclass(frozen=True)
+    class PlainRuntimeParam(base):
+        origin: object
+        leaves: tuple
+
+        def _coerce_value(self, value, param, ctx):
+            try:
+                if self.origin is None:
+                    return self.leaves[0](value, self.parameter_info, param, ctx)
+                if not isinstance(value, (list, tuple)):
+                    value = [value]
+                if self.origin is tuple:
+                    if len(value) != len(self.leaves):
+                        raise ValueError(f"{len(self.leaves)} values are required, but {len(value)} given.")
+                    return tuple(f(v, self.parameter_info, param, ctx) for f, v in zip(self.leaves, value))
+                return [self.leaves[0](v, self.parameter_info, param, ctx) for v in value]
+            except ValueError as exc:
+                raise BadParameter(str(exc), ctx=ctx, param=param) from None
+
+    _PLAIN_PARAM.append(PlainRuntimeParam)
+    return PlainRuntimeParam
+
+
+_PLAIN_PARAM: list = []
+
+
+def _to_float(value, *_):
+    """pydantic's lax float: Python's float of an ASCII string (inf and nan included, checked later)."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    try:
+        if isinstance(value, str) and value.isascii():
+            return float(value)
+    except ValueError:
+        pass
+    raise ValueError("Input should be a valid number, unable to parse string as a number")
+
+
+_INTEGER = re.compile(r"\s*([+-]?[0-9]+(?:_[0-9]+)*)(?:\.0+)?\s*")
+
+
+def _to_int(value, *_):
+    """pydantic's lax int: digits, optionally with a zero fraction ("10.0"), not "1e3" or "1.5"."""
+    if isinstance(value, int) and not isinstance(value, bool):
+        return value
+    match = _INTEGER.fullmatch(value) if isinstance(value, str) else None
+    if match is None:
+        raise ValueError("Input should be a valid integer, unable to parse string as an integer")
+    return int(match.group(1))
+
+
+def _to_str(value, *_):
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+_TRUE, _FALSE = {"1", "true", "t", "yes", "y", "on"}, {"0", "false", "f", "no", "n", "off", ""}
+
+
+def _to_bool(value, *_):
+    if isinstance(value, bool):
+        return value
+    word = str(value).strip().lower()
+    if word in _TRUE or word in _FALSE:
+        return word in _TRUE
+    raise ValueError("Input should be a valid boolean, unable to interpret input")
+
+
+def _to_path(value, info, param, ctx):
+    from typer._param_types import coerce_cli_path    # typer's checks (exists, file_okay, dash, ...)
+
+    return Path(coerce_cli_path(value, info, path_type=None, param=param, ctx=ctx))
+
+
+_PLAIN = {float: _to_float, int: _to_int, str: _to_str, bool: _to_bool, Path: _to_path}
 
 
 def input_errors_exit_2(fn):
