@@ -1,16 +1,20 @@
 """Speed benchmark: cold start, sweeps over workers, dataset writing and warm solves, as ratios.
 
     python benchmarks/speed.py [--only cold,warm,sweep,dataset] [--repeats N] [--points 100|1000]
-                               [--src DIR ...] [--out benchmarks/speed.json]
+                               [--src DIR ...] [--no-compile] [--out benchmarks/speed.json]
 
 Everything is measured in one run on the machine at hand, and every target is a ratio against a
 reference measured in the same run, so the (shared, noisy) machine's load cancels as far as it can:
 
 * **cold**: wall time of fresh interpreters running ``heavyrod --help``, ``heavyrod solve
   examples/figure2.toml`` and ``heavyrod lay examples/lay/pipe_jlay_12in_1500m_touchdown.toml``, each
-  against a bare ``python -c "import numpy, scipy.linalg, numba"``; the minimum of ``repeats`` runs,
-  the runs of all commands interleaved.  Targets <= 0.5x, <= 1.4x, <= 1.8x.  Also the cumulative
-  import time (``python -X importtime``) of the top-level packages each command loads.
+  against a bare ``python -c "import numpy, scipy.linalg, numba"`` (the reference of the targets;
+  heavyrod itself no longer imports numba, which is in the ``bench`` extra for this reference only);
+  the minimum of ``repeats`` runs, the runs of all commands interleaved.  Targets <= 0.5x, <= 1.4x,
+  <= 1.8x.  Also the cumulative import time (``python -X importtime``) of the top-level packages
+  each command loads.  Every measured source tree is byte-compiled first (``compileall``), as
+  ``pip install`` does: under ``PYTHONDONTWRITEBYTECODE=1`` an uncompiled tree would otherwise
+  compile every heavyrod module at every start (``--no-compile`` measures that case).
 * **sweep**: ``heavyrod sweep`` of a sub-grid of ``examples/sweeps/jlay_1000.toml`` (``--points``;
   1000 = the whole example) in a fresh process, serial, with ``--workers 2`` (Dask) and with
   ``--workers 2 --engine processes`` (fresh stores);
@@ -79,7 +83,7 @@ def _wall(argv: list[str], env: dict, ok=(0, 3)) -> float:
 def _import_profile(argv: list[str], env: dict) -> dict[str, float]:
     """Import seconds spent in each top-level package's own modules (``python -X importtime``, the
     exclusive 'self' times summed by package; heavyrod per module, whose 'self' time includes work done
-    at import such as building a unit registry or loading numba kernels), the 12 largest."""
+    at import such as building a unit registry), the 12 largest."""
     proc = subprocess.run([sys.executable, "-X", "importtime", *argv], env=env, cwd=ROOT,
                           capture_output=True, text=True)
     totals: dict[str, float] = {}
@@ -92,20 +96,30 @@ def _import_profile(argv: list[str], env: dict) -> dict[str, float]:
     return dict(sorted(totals.items(), key=lambda kv: -kv[1])[:12])
 
 
-def cold(sources: list[str | None], repeats: int) -> dict:
+def _byte_compile(src: str | None) -> None:
+    """Write the .pyc files of the heavyrod package that ``src`` (or the installed one) imports."""
+    where = subprocess.run([sys.executable, "-c", "import heavyrod, os; print(os.path.dirname(heavyrod.__file__))"],
+                           env=_env(src), capture_output=True, text=True, check=True).stdout.strip()
+    subprocess.run([sys.executable, "-m", "compileall", "-q", where], check=True, capture_output=True)
+
+
+def cold(sources: list[str | None], repeats: int, compile_first: bool = True) -> dict:
     """Minimum wall time per (source, command) and the ratio to the bare import, runs interleaved."""
+    if compile_first:
+        for src in sources:
+            _byte_compile(src)
     bare = [sys.executable, "-c", BARE]
     runs = {"bare": bare} | {f"{name}@{src or 'installed'}": [sys.executable, "-c", CLI, *args]
                              for src in sources for name, args in COLD_COMMANDS.items()}
     envs = {"bare": _env(None)} | {f"{name}@{src or 'installed'}": _env(src)
                                    for src in sources for name in COLD_COMMANDS}
-    for label, argv in runs.items():          # warm-up: numba compiles or loads its cache, pyc files
+    for label, argv in runs.items():          # warm-up: the file system cache
         _wall(argv, envs[label])
     times = {label: math.inf for label in runs}
     for _ in range(repeats):
         for label, argv in runs.items():
             times[label] = min(times[label], _wall(argv, envs[label]))
-    out = {"bare_seconds": times["bare"], "commands": {}}
+    out = {"bare_seconds": times["bare"], "byte_compiled": compile_first, "commands": {}}
     for label, seconds in times.items():
         if label == "bare":
             continue
@@ -220,7 +234,8 @@ def _report(results: dict) -> str:
     lines = []
     if "cold" in results:
         c = results["cold"]
-        lines.append(f"cold start (bare `{BARE}`: {c['bare_seconds']:.3f} s; min of runs)")
+        lines.append(f"cold start (bare `{BARE}`: {c['bare_seconds']:.3f} s; min of runs; "
+                     f"{'byte-compiled' if c.get('byte_compiled') else 'not byte-compiled'} trees)")
         for label, r in c["commands"].items():
             ok = "ok" if r["ratio"] <= r["target"] else "MISSED"
             top = ", ".join(f"{k} {v:.2f}" for k, v in list(r["imports"].items())[:6])
@@ -255,12 +270,14 @@ def main(argv=None) -> int:
     parser.add_argument("--src", action="append", default=None,
                         help="a source tree (its src/ directory) to measure instead of the installed one")
     parser.add_argument("--out", type=Path, default=None, help="write the results as JSON")
+    parser.add_argument("--no-compile", action="store_true",
+                        help="do not byte-compile the source trees before the cold-start runs")
     args = parser.parse_args(argv)
     parts = args.only.split(",")
     sources = args.src or [None]
     results = {"machine": {"python": sys.version.split()[0], "platform": platform.platform(),
                            "cpus": os.cpu_count(), "load_average": os.getloadavg()}}
-    for part, run in (("cold", lambda: cold(sources, args.repeats)), ("warm", lambda: warm(max(args.repeats, 5))),
+    for part, run in (("cold", lambda: cold(sources, args.repeats, not args.no_compile)), ("warm", lambda: warm(max(args.repeats, 5))),
                       ("dataset", dataset), ("sweep", lambda: sweep(sources, args.points, args.sweep_repeats))):
         if part not in parts:
             continue

@@ -3,11 +3,10 @@
     python benchmarks/warm.py [--src DIR ...] [--rounds R] [--repeats N] [--profile CASE] [--out FILE.json]
 
 Each source tree (``--src DIR``, put first on PYTHONPATH; default: the heavyrod that is installed) is
-measured in its own fresh interpreter, which first solves every case once (numba loads its kernels,
-caches fill) and then reports, per case, the best of ``repeats`` calls.  The interpreters of the
-different trees are run in turn, ``rounds`` times, and the minimum over the rounds is kept: on a
-shared machine the minimum is the least disturbed run, and interleaving exposes every tree to the
-same load.
+measured in its own fresh interpreter, which first solves every case once (imports, caches fill)
+and then reports, per case, the best of ``repeats`` calls.  The interpreters of the different trees
+are run in turn, ``rounds`` times, and the minimum over the rounds is kept: on a shared machine
+the minimum is the least disturbed run, and interleaving exposes every tree to the same load.
 
 Cases (the targets are those of the warm-solve goal: 12 ms and 15 ms on this machine):
 

@@ -317,3 +317,18 @@ def test_band_solve_takes_any_memory_layout():
     # the continuity equations hold: dy_(i+1) = Gamma_i dy_i + Phi_i dp + r_i
     for i in range(N):
         assert np.allclose(dy_c[i + 1], Gamma[i] @ dy_c[i] + Phi[i] @ dp_c + r[i], atol=1e-10)
+
+
+def test_singular_interval_system_is_reported_as_singular():
+    """An exactly singular per-interval matrix raises LinAlgError, which the Newton iteration reports
+    as Status.SINGULAR: with one stage (A = 1/2), y' = 2 y / h on an interval of length h makes
+    M = 1 - h A df/dy = 0."""
+    from heavyrod.numeric._kernels import condense
+
+    with pytest.raises(np.linalg.LinAlgError):
+        condense(np.full((1, 1, 1, 1), 2.0), np.zeros((1, 1, 1, 0)), np.zeros((1, 1, 1)), np.ones(1),
+                 np.full((1, 1), 0.5), np.ones(1), np.array([0]), 0)
+    out = co.solve_collocation(lambda x, y: 2.0 * y, lambda ya, yb: np.array([ya[0] - 1.0]), np.array([0.0, 1.0]),
+                               np.ones((1, 2)), fun_jac=lambda x, y: np.full((1, 1, x.size), 2.0), stages=1,
+                               max_refinements=1)
+    assert out.status is Status.SINGULAR

@@ -2,7 +2,7 @@
 
 Commands are loaded lazily: :data:`COMMANDS` names, for each command, the module that defines it and
 its one-line help.  ``heavyrod --help`` lists that table without importing any command module (a
-command module pulls in the solver, scipy, numba kernels, pint or Dask); ``heavyrod <command>`` imports
+command module pulls in the solver, numpy and scipy, pint or Dask); ``heavyrod <command>`` imports
 only the module of that command.  A module imported eagerly (registering on ``app`` at import) works
 as well; ``tests/test_cli_startup.py`` checks that the table matches the commands' docstrings.
 

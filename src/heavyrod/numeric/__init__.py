@@ -4,8 +4,8 @@ Public API: :func:`solve` (a :class:`~heavyrod.problem.RodProblem` -> :class:`Nu
 :func:`branch_of`, and the generic engine :func:`~heavyrod.numeric.collocation.solve_collocation`
 (scipy.solve_bvp-like, typed :class:`CollocationResult`).  The first-order system, its state layout and
 the count of states, parameters and boundary conditions: :mod:`heavyrod.numeric.formulation`.
-Modules in the order of the method: formulation, mesh, guess, collocation (with the compiled kernels
-of ``_kernels``), continuation, solver, solution.
+Modules in the order of the method: formulation, mesh, guess, collocation (with its kernels,
+vectorised over the mesh intervals, in ``_kernels``), continuation, solver, solution.
 """
 from __future__ import annotations
 

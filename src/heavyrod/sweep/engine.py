@@ -183,7 +183,7 @@ class ProcessEngine:
     """A pool of ``workers`` local worker processes (:class:`concurrent.futures.ProcessPoolExecutor`)
     running one chunk per task; made by :func:`local_processes`.  The workers write their points to the
     store themselves (same file system).  Worker processes are started by a fork server that has
-    imported the solver and loaded its compiled kernels once (``spawn`` where there is no fork
+    imported the solver once (``spawn`` where there is no fork
     server), so each worker is warm from its first task; each uses one BLAS thread (as Dask's
     workers do), so that N workers do not oversubscribe N cores."""
 
@@ -311,7 +311,7 @@ def local_cluster(workers: int, *, dashboard: bool = True) -> Iterator[Any]:
         yield client
 
 
-# A sweep task is seconds of single-threaded numpy/numba work, and the worker's own threads take the
+# A sweep task is seconds of single-threaded numpy work, and the worker's own threads take the
 # GIL from it each time they wake: the statistical profiler every 10 ms (for a dashboard page a sweep
 # does not need), the event-loop tick every 20 ms, the memory monitor every 100 ms.  Workers of
 # local_cluster wake rarely instead (spawned worker processes inherit this configuration).  On the
@@ -325,8 +325,7 @@ _COMPUTE_BOUND_WORKERS = {
 
 
 def _warm_up() -> None:
-    """Load the compiled collocation kernels in a worker before its first task (numba's target and
-    the on-disk kernel cache, both kinds need them)."""
+    """Import the collocation solver (and its kernels) in a worker before its first task."""
     import heavyrod.numeric._kernels  # noqa: F401
 
 
