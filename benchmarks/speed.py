@@ -26,8 +26,10 @@ reference measured in the same run, so the (shared, noisy) machine's load cancel
 * **warm**: best of ``repeats`` warm calls (after one warm-up) of :func:`heavyrod.numeric.solve` on
   the Figure 2 geometry at epsilon = 1e-3 and :func:`heavyrod.numeric.touchdown.solve_touchdown` on the
   touchdown 12-inch example (the problem :func:`heavyrod.lay.touchdown.touchdown_problem` builds).  Targets 12 ms, 15 ms.
+  With ``--src``, each tree is measured in its own interpreter, the trees in turn, 3 rounds, the
+  minimum kept, and what each converged to (status, nodes, iterations, C, Tw) is compared.
 
-``--src DIR`` (repeatable) measures the cold start and the sweeps of other source trees too (e.g. an
+``--src DIR`` (repeatable) measures the cold start, the warm solves and the sweeps of other source trees too (e.g. an
 unpacked older commit, ``git archive <commit> src | tar -x -C /tmp/before``): each label is the
 directory, put first on PYTHONPATH.  The default is the heavyrod that is installed.
 """
@@ -211,6 +213,23 @@ def _best(fn, repeats: int) -> float:
     return best
 
 
+def warm_trees(sources: list[str | None], repeats: int, rounds: int = 3) -> dict:
+    """:func:`warm` of each source tree in a fresh interpreter, the trees in turn, ``rounds`` times;
+    per tree and solve the minimum over the rounds."""
+    out: dict = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for _ in range(rounds):
+            for src in sources:
+                path = Path(tmp) / "warm.json"
+                subprocess.run([sys.executable, __file__, "--only", "warm", "--repeats", str(repeats), "--out", str(path)],
+                               env=_env(src), cwd=ROOT, check=True, capture_output=True)
+                for name, r in json.loads(path.read_text())["warm"].items():
+                    key = f"{name}@{src or 'installed'}"
+                    if key not in out or r["milliseconds"] < out[key]["milliseconds"]:
+                        out[key] = r
+    return out
+
+
 def warm(repeats: int) -> dict:
     """Best warm wall time [ms] of the two solves, with what they converged to."""
     from heavyrod import RodProblem
@@ -226,7 +245,8 @@ def warm(repeats: int) -> dict:
         seconds = _best(call, repeats)
         sol = call()
         out[name] = {"milliseconds": 1e3 * seconds, "target_ms": WARM_TARGETS_MS[name],
-                     "status": sol.status.name, "C": [float(c) for c in sol.C], "total_twist": float(sol.total_twist)}
+                     "status": sol.status.name, "C": [float(c) for c in sol.C], "total_twist": float(sol.total_twist),
+                     "nodes": int(sol.result.x.size), "iterations": int(sol.diagnostics.iterations)}
     return out
 
 
@@ -256,8 +276,18 @@ def _report(results: dict) -> str:
                          f" {r['microseconds_per_point']:.0f} us/point")
         lines.append(f"  per-point cost, large / small: {d['per_point_ratio_large_to_small']:.2f} (linear: about 1)")
     if "warm" in results:
+        first: dict = {}
         for name, r in results["warm"].items():
-            lines.append(f"warm {name:20s} {r['milliseconds']:6.1f} ms (target <= {r['target_ms']} ms), {r['status']}")
+            case = name.split("@")[0]
+            line = (f"warm {name:40s} {r['milliseconds']:6.1f} ms (target <= {r['target_ms']} ms), {r['status']}, "
+                    f"{r.get('nodes')} nodes, {r.get('iterations')} iterations")
+            if case in first:   # the answer against the first tree's
+                ref = first[case]
+                line += (f"; against {ref['label']}: max |dC| {max(abs(a - b) for a, b in zip(r['C'], ref['C'])):.1e}, "
+                         f"|dTw| {abs(r['total_twist'] - ref['total_twist']):.1e}")
+            else:
+                first[case] = {**r, "label": name.split("@")[-1] if "@" in name else "installed"}
+            lines.append(line)
     return "\n".join(lines)
 
 
@@ -277,7 +307,8 @@ def main(argv=None) -> int:
     sources = args.src or [None]
     results = {"machine": {"python": sys.version.split()[0], "platform": platform.platform(),
                            "cpus": os.cpu_count(), "load_average": os.getloadavg()}}
-    for part, run in (("cold", lambda: cold(sources, args.repeats, not args.no_compile)), ("warm", lambda: warm(max(args.repeats, 5))),
+    for part, run in (("cold", lambda: cold(sources, args.repeats, not args.no_compile)), ("warm", lambda: warm(max(args.repeats, 5)) if args.src is None
+                       else warm_trees(sources, max(args.repeats, 5))),
                       ("dataset", dataset), ("sweep", lambda: sweep(sources, args.points, args.sweep_repeats))):
         if part not in parts:
             continue
