@@ -25,14 +25,15 @@ def state_roles(Jy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     kinematic): the dynamic states D (df/dy_b != 0 somewhere: y_b enters f), the quadrature states Q
     (the others), and per state of D 1 if it is kinematic, else 0, chosen greedily in the order of D
     such that df_a/dy_b = 0 for every pair (a, b) of kinematic states, a = b included."""
-    pattern = np.any(Jy != 0.0, axis=(0, 1))
-    dynamic = pattern.any(axis=0)
+    nonzero = np.any(Jy != 0.0, axis=(0, 1))
+    dynamic = nonzero.any(axis=0)
     D, Q = np.flatnonzero(dynamic), np.flatnonzero(~dynamic)
-    kinematic = np.zeros(D.size, np.int64)
-    for c, a in enumerate(D):
-        chosen = D[:c][kinematic[:c] == 1]
-        kinematic[c] = not (pattern[a, a] or pattern[a, chosen].any() or pattern[chosen, a].any())
-    return D, Q, kinematic
+    pattern = nonzero.tolist()              # n x n booleans: the greedy choice below is plain Python
+    chosen: list[int] = []
+    for a in D.tolist():
+        if not (pattern[a][a] or any(pattern[a][e] or pattern[e][a] for e in chosen)):
+            chosen.append(a)
+    return D, Q, np.array([int(a in chosen) for a in D.tolist()], np.int64)
 
 
 def condense(Jy, Jp, G, h, A, b, P, nK: int):

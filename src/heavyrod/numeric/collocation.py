@@ -366,9 +366,9 @@ def _newton_correction(prob, x, z: _State, tab, G, H, B, F) -> _State:
     N, s = xs.shape
     n, k = prob.n, prob.k
     Jy, Jp = prob.jac(xs.ravel(), z.Y.reshape(N * s, n), z.p, F.reshape(N * s, n))
-    # point-major copies: the kernels' batched products run over contiguous per-point matrices
-    Jy = np.ascontiguousarray(Jy).reshape(N, s, n, n)
-    Jp = np.ascontiguousarray(Jp).reshape(N, s, n, k)
+    # views (no copy): the kernels gather the blocks they need, which is faster from the state-major
+    # layout of fun_jac than from a point-major copy
+    Jy, Jp = Jy.reshape(N, s, n, n), Jp.reshape(N, s, n, k)
     D, Q, kinematic = _state_roles(Jy)
     P = np.concatenate([D[kinematic == 0], D[kinematic == 1]])     # the coupled states, then the kinematic ones
     Gamma, Phi, Kg, W = condense(Jy, Jp, G, h, tab.A, tab.b, P, int(kinematic.sum()))
@@ -468,20 +468,20 @@ def _halve(x):
 
 
 def _state_from_function(guess, x, tab, n) -> tuple[np.ndarray, np.ndarray]:
-    """Mesh values (N+1, n) and stage values (N, s, n) of a callable ``guess(x) -> (n, m)``."""
+    """Mesh values (N+1, n) and stage values (N, s, n) of a callable ``guess(x) -> (n, m)`` (one call
+    at the mesh and stage points together)."""
     xs, _ = _stage_points(x, tab)
-    y = np.asarray(guess(x), float).T
-    Y = np.asarray(guess(xs.ravel()), float).T.reshape(xs.shape[0], xs.shape[1], n)
-    return y, Y
+    values = np.asarray(guess(np.concatenate([x, xs.ravel()])), float).T
+    return values[:x.size], values[x.size:].reshape(xs.shape[0], xs.shape[1], n)
 
 
-def _interval_errors(coarse: CollocationPolynomial, x_fine, z_fine: _State, tab, components):
+def _interval_errors(coarse_at_fine_stages, z_fine: _State, components):
     """Estimated error of the coarse solution per coarse interval, shape (N,): max over the fine Gauss
     points in it (two fine intervals per coarse one) and over ``components`` of
-    |u_coarse - u_fine| / (1 + |u_fine|)."""
-    xs, _ = _stage_points(x_fine, tab)
+    |u_coarse - u_fine| / (1 + |u_fine|); ``coarse_at_fine_stages`` (N_fine, s, n) is the coarse
+    polynomial at the fine Gauss points (the start of the fine Newton iteration)."""
     Y = z_fine.Y[:, :, components]
-    u_c = coarse(xs.ravel(), 0, components).T.reshape(Y.shape)
+    u_c = coarse_at_fine_stages[:, :, components]
     e = np.max(np.abs(u_c - Y) / (1.0 + np.abs(Y)), axis=(1, 2))                # per fine interval
     return np.maximum(e[0::2], e[1::2])
 
@@ -592,7 +592,7 @@ def solve_collocation(fun, bc, x, y, p=None, *, fun_jac=None, bc_jac=None, tol: 
             return _failure(out2.status, best, x, n, p, iterations, refinement,
                             f"Newton failed on the halved mesh of {x2.size} nodes")
         fine = CollocationPolynomial(x2, out2.z.y.T, out2.F, tab)
-        err = _interval_errors(coarse, x2, out2.z, tab, error_components)
+        err = _interval_errors(Y2, out2.z, error_components)
         err_p = float(np.max(np.abs(out.z.p - out2.z.p) / (1.0 + np.abs(out2.z.p)), initial=0.0))
         estimate = max(float(err.max()), err_p)
         best = CollocationResult(Status.SUCCESS, fine, x2, out2.z.y.T, out2.z.p, estimate, iterations,
