@@ -160,9 +160,20 @@ class GroundedSystem:
         return y[:ns], y[ns:], p[:ks], pg
 
     # -- right-hand side ------------------------------------------------------------------------------
+    # The floor holds the grounded segment in the plane Y = 0: its y-rows (Y, t_y, w_y) are zero from
+    # the TDP on, and are held there (rates zero) instead of integrated.  Integrated from the TDP they
+    # are an initial-value problem whose mode grows like exp(slide / bending length) towards the stick
+    # point, where no condition controls it: the collocation matrix is then singular to round-off for
+    # long slides (small mu), and a Newton correction along that mode is round-off over round-off.
+    def _held(self) -> list[int]:
+        ns = self.suspended.n_states
+        return [ns + _R.start + 1, ns + _T.start + 1, ns + _W.start + 1]
+
     def fun(self, x, y, p) -> np.ndarray:
         ys, yg, ps, pg = self._split(y, p)
-        return np.concatenate([self.suspended.fun(x, ys, ps), self.grounded.fun(x, yg, pg)])
+        f = np.concatenate([self.suspended.fun(x, ys, ps), self.grounded.fun(x, yg, pg)])
+        f[self._held()] = 0.0
+        return f
 
     def fun_jac(self, x, y, p):
         ys, yg, ps, pg = self._split(y, p)
@@ -176,6 +187,8 @@ class GroundedSystem:
         dfp[:ns, :ks] = sp
         dfp[ns:, ks:ks + 2] = gp[:, 0:2]
         dfp[ns:, ks + 2] = -gp[:, 2]          # the grounded length parameter is -L
+        dfy[self._held()] = 0.0
+        dfp[self._held()] = 0.0
         return dfy, dfp
 
     # -- boundary conditions --------------------------------------------------------------------------
