@@ -35,7 +35,7 @@ Coulomb-friction analyses (Hobbs 1984) -- imposing Z''' = 0 as well over-determi
 |t| = 1 on both parts follows from the stabilisation of the one system: q = |t|^2 - 1 solves the same
 homogeneous equation on both, continuous with its derivative at the TDP (t and w are), with q = 0 at
 the stick point (t = i) and the clamp.  The grounded y-rows stay zero (Y, t_y, w_y start at 0 at
-the TDP and F_y = 0).  Derivation and validation: docs/touchdown.md, "Lateral friction".
+the TDP and F_y = 0); they are held there, not integrated (:meth:`GroundedSystem.fun`).  Derivation and validation: docs/touchdown.md, "Lateral friction".
 """
 from __future__ import annotations
 
