@@ -293,7 +293,7 @@ def run_case(problem: RodProblem, method: str = "numeric", *, index: int = -1, u
             outcome = Outcome.UNEXPECTED
             detail = f"{type(exc).__name__}: {exc} (at {tb.filename}:{tb.lineno})"
             if timeout and time.perf_counter() - t0 >= timeout:
-                # the alarm fired inside compiled (numba) code, which re-raises it as a SystemError
+                # the alarm fired inside compiled code, which re-raises it as a SystemError
                 outcome, detail = Outcome.TIMEOUT, f"timeout after {timeout:g} s (surfaced as {detail})"
             badness = math.inf
     names = tuple(sorted({w.category.__name__ for w in caught}))

@@ -201,7 +201,7 @@ class ProcessEngine:
     def start(self) -> None:
         """Start the worker processes in the background and return at once: the fork server imports
         the solver while this process goes on (reading and validating the sweep), and each worker
-        has loaded the kernels by the first chunk.  :func:`local_processes` calls it."""
+        has imported the solver by the first chunk.  :func:`local_processes` calls it."""
         import threading
 
         def spawn():   # a forkserver start blocks until the server has imported _WORKER_PRELOAD
@@ -302,7 +302,7 @@ def _ready() -> None:
 
 
 def _pool_worker_start() -> None:
-    """Initializer of a ProcessEngine worker: one BLAS thread, the kernels loaded."""
+    """Initializer of a ProcessEngine worker: one BLAS thread, the solver imported."""
     from threadpoolctl import threadpool_limits
 
     threadpool_limits(limits=1)
