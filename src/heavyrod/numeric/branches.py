@@ -178,9 +178,9 @@ _EPS_EASY = 0.3        # epsilon where the cubic Hermite guess converges for ten
 
 
 def _route_epsilon(problem: RodProblem, eps0: float | None = None):
-    """From epsilon = ``eps0`` (default max(eps, 0.3)) down to eps: (start problem, family, lam0, target,
-    name)."""
-    eps0 = max(problem.epsilon, _EPS_EASY) if eps0 is None else eps0
+    """From epsilon = ``eps0`` (default 0.3) to eps -- down for a flexible rod, up for a stiff one, whose
+    clamp layers are as wide as the rod: (start problem, family, lam0, target, name)."""
+    eps0 = _EPS_EASY if eps0 is None else eps0
     return (dataclasses.replace(problem, epsilon=eps0), lambda lam: dataclasses.replace(problem, epsilon=lam),
             eps0, problem.epsilon, "eps")
 
@@ -384,6 +384,33 @@ def _reach_arch(problem: RodProblem, start_solver: Callable, resolve: Callable, 
     return end, failures
 
 
+_STIFFEN_FACTOR = 3.0   # epsilon grows by at most this factor per leg of :func:`_stiffen`
+
+
+def _stiffen(family, start: RodSolution, target: float, route: str, options: ContinuationOptions):
+    """Follow epsilon up from ``start`` to ``target`` (:func:`_leg` semantics and return value).
+
+    C grows like eps^2 on a stiff rod (towards eps^2 times the weightless elastica's force), and the
+    steps are taken in the W-norm of (y(0), C, Tw, eps): the way up is cut into legs of at most a factor
+    :data:`_STIFFEN_FACTOR` in epsilon, each with its steps scaled by max(1, |C|) at its start (C grows
+    by at most that factor squared along a leg)."""
+    deadline = math.inf if options.max_seconds is None else time.perf_counter() + options.max_seconds
+    branch, current = None, start
+    while current.problem.epsilon < target:
+        lam0 = current.problem.epsilon
+        goal = target if target <= _STIFFEN_FACTOR * lam0 * 1.05 else _STIFFEN_FACTOR * lam0
+        scale = max(1.0, float(np.linalg.norm(current.C)))
+        legs = dataclasses.replace(options, step=options.step * scale, min_step=options.min_step * scale,
+                                   max_step=options.max_step * scale,
+                                   max_seconds=None if math.isinf(deadline)
+                                   else max(deadline - time.perf_counter(), 0.0))
+        branch, end, failure = _leg(family, current, lam0, goal, "eps", route, legs)
+        if failure is not None:
+            return branch, None, failure
+        current = cast(RodSolution, end)
+    return branch, current, None
+
+
 def _rotation_leg(problem: RodProblem, solution: RodSolution, resolve: Callable, options: ContinuationOptions,
                   where: str):
     """From ``solution`` (the problem's geometry under a specified torque) to the problem's rotation
@@ -472,7 +499,10 @@ def reach(problem: RodProblem, *, routes=("epsilon", "twist", "tangent"), option
             if not start.converged:
                 failures.append((start.status, route, f"route {route}: the start failed ({start.status.name})", None))
                 continue
-            branch, end, failure = _leg(family, start, lam0, target, name, route, route_options)
+            if name == "eps" and target > lam0:
+                branch, end, failure = _stiffen(family, start, target, route, route_options)
+            else:
+                branch, end, failure = _leg(family, start, lam0, target, name, route, route_options)
             if failure is not None:
                 failures.append(failure)
                 continue
