@@ -384,6 +384,7 @@ def _reach_arch(problem: RodProblem, start_solver: Callable, resolve: Callable, 
     return end, failures
 
 
+_DENSE = 4.0            # mesh density of the final solve when the check failed on the first mesh
 _STIFFEN_FACTOR = 3.0   # epsilon grows by at most this factor per leg of :func:`_stiffen`
 
 
@@ -393,7 +394,9 @@ def _stiffen(family, start: RodSolution, target: float, route: str, options: Con
     C grows like eps^2 on a stiff rod (towards eps^2 times the weightless elastica's force), and the
     steps are taken in the W-norm of (y(0), C, Tw, eps): the way up is cut into legs of at most a factor
     :data:`_STIFFEN_FACTOR` in epsilon, each with its steps scaled by max(1, |C|) at its start (C grows
-    by at most that factor squared along a leg)."""
+    by at most that factor squared along a leg).  The branch of the start (tensile: sagging below its
+    chord) is kept: as the weight loses its hold the shape may turn to the other side of the chord, and
+    the route then ends in NO_BRANCH at the epsilon of that change (or FOLD, at a fold before it)."""
     deadline = math.inf if options.max_seconds is None else time.perf_counter() + options.max_seconds
     branch, current = None, start
     while current.problem.epsilon < target:
@@ -404,7 +407,7 @@ def _stiffen(family, start: RodSolution, target: float, route: str, options: Con
                                    max_step=options.max_step * scale,
                                    max_seconds=None if math.isinf(deadline)
                                    else max(deadline - time.perf_counter(), 0.0))
-        branch, end, failure = _leg(family, current, lam0, goal, "eps", route, legs)
+        branch, end, failure = _leg(family, current, lam0, goal, "eps", route, legs, current.problem.branch)
         if failure is not None:
             return branch, None, failure
         current = cast(RodSolution, end)
@@ -508,6 +511,10 @@ def reach(problem: RodProblem, *, routes=("epsilon", "twist", "tangent"), option
                 continue
             points = len(branch.points)
         final = direct(problem, tol=tol, initial_guess=end)
+        if final.status is Status.CHECK_FAILED:
+            # the error control holds R; on a stiff rod (clamp layers as wide as the rod, a coarse mesh)
+            # the eps^2 R''' term of the Eq. (13) check needs a denser mesh
+            final = direct(problem, tol=tol, initial_guess=end, mesh_density=_DENSE)
         if final.converged:
             how = "reached along the compressive branch from a stiff arch" if route == "arch" else \
                 f"reached along {name} from {lam0:.6g} in {points} points"
