@@ -431,6 +431,24 @@ def _tensioned(problem: TouchdownProblem, options: SolverOptions):
     return start, at
 
 
+def _from_catenary(problem: TouchdownProblem, options: SolverOptions):
+    """(solution of ``problem`` closed by the reference catenary's top tension instead of its vessel input,
+    the path from there to ``problem``): the homotopy in the vessel input from the value it takes on that
+    near-catenary solution (the easy problem at the same epsilon: the composite is a good guess there)
+    linearly to the requested one.  The admissible inputs are intervals, so the path stays in them."""
+    name, value = problem.vessel_input
+    default = dataclasses.replace(problem, top_tension=None, horizontal_tension=None, layback=None)
+    start = _attempt(default, _planar_guess(default), options.loosened(_CONTINUATION_TOL, _CONTINUATION_NODES))
+    value0 = default.vessel_input[1] if name == "top_tension" else float(getattr(start, name))
+
+    def at(lam: float) -> TouchdownProblem:
+        if lam >= 1.0:
+            return problem
+        return dataclasses.replace(default, **{name: value0 + lam * (value - value0)})
+
+    return start, at
+
+
 def solve_touchdown_problem(problem: TouchdownProblem, options: SolverOptions, initial_guess, throw: bool,
                             t_start: float) -> TouchdownSolution:
     """The touchdown path of :func:`heavyrod.numeric.solve` (module docstring), options validated."""
@@ -500,7 +518,19 @@ def _cold_start(problem: TouchdownProblem, options: SolverOptions, notes: list[s
             sol, its, status = _continue(start, path, options, notes, deadline, "epsilon",
                                          lambda lam, _p=path: _p(lam).epsilon)
             iterations += its
-    if status is not Status.SUCCESS and status is not Status.TIME_BUDGET:
+    if status is not Status.SUCCESS and status is not Status.TIME_BUDGET and problem.vessel_input_given:
+        # a vessel input far from the catenary's (a slack line, a compressed laid line) on a stiff line:
+        # the composite is no guess, but the near-catenary line at the same epsilon is easy
+        start, path = _from_catenary(planar, options)
+        iterations += start.result.iterations
+        if _usable(start, _CONTINUATION_TOL):
+            name = problem.vessel_input[0]
+            notes.append(f"direct solve failed ({sol.result.status.name}); continuation in {name} from its "
+                         f"value on the near-catenary line ({path(0.0).vessel_input[1]:.6g})")
+            sol, its, status = _continue(start, path, options, notes, deadline, f"{name} (units of w L_ref)",
+                                         lambda lam, _p=path: _p(lam).vessel_input[1])
+            iterations += its
+    if status not in (Status.SUCCESS, Status.TIME_BUDGET, Status.FOLD):
         # low tension (a near-vertical lay at the near-catenary tension): the sagbend is wider than the
         # catenary's radius and the composite no guess; start at a higher vessel input and come down
         start, path = _tensioned(planar, options)
