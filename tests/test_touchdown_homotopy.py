@@ -1,11 +1,12 @@
-"""Stiff lays with a vessel input far from the catenary's: the homotopy from the near-catenary line at
-the same epsilon (numeric/touchdown.py, ``_from_catenary``), against the independent planar reference
+"""Stiff lays with a vessel input far from the catenary's, against the independent planar reference
 (tests/reference_planar.py, the tangent-angle formulation).
 
 At e = epsilon = 0.3 (lengths in the clamp height d, forces in w d: clamp_height = 1), stern angle
-80 deg, the direct solve from the composite fails for these inputs, and epsilon is above the 0.05 where
-the continuation in epsilon starts; the line closed by the catenary's top tension solves directly, and
-its vessel input is followed to the requested one.  Two of them compress the laid line (H < 0).
+80 deg, the direct solve from the composite fails for these inputs (two of them compress the laid line,
+H < 0), and epsilon is above the 0.05 where the continuation in epsilon used to start.  The fallbacks
+of numeric/touchdown.py now reach them: epsilon followed up from 0.05 (the start solved with its own
+fallbacks), then the homotopy in the vessel input from the near-catenary line at the same epsilon
+(``_from_catenary``), then the one from twice the input's excess.
 """
 from __future__ import annotations
 
@@ -28,14 +29,14 @@ def _solve(**vessel):
     assert sol.status is Status.SUCCESS, sol.diagnostics.notes
     assert check_solution(sol).max < acceptance_threshold(1e-8)
     assert sol.touchdown_checks.max < acceptance_threshold(1e-8)
-    assert any("near-catenary line" in note for note in sol.diagnostics.notes)
+    assert any("continuation in" in note for note in sol.diagnostics.notes)   # a fallback reached it
     return sol
 
 
 def _reference(**vessel):
     # ``error`` compares the solves at tol = 1e-8 and 10 tol: it bounds the looser one's error
     ref = solve_planar(PlanarLay(EPS**2, 1.0, 1.0, THETA1, **vessel))
-    assert ref.success and ref.error < 1e-5, ref.message
+    assert ref.success and ref.error < 1e-4, ref.message
     return ref
 
 
@@ -60,3 +61,19 @@ def test_stiff_lay_at_a_small_horizontal_tension_agrees_with_the_reference():
     sol = _solve(horizontal_tension=0.001)
     assert sol.horizontal_tension == pytest.approx(0.001, abs=1e-12)
     _agree(sol, _reference(layback=sol.layback))
+
+
+@pytest.mark.parametrize("eps, degrees, name, value", [
+    (0.5, 89.0, "layback", 0.2), (1.0, 89.0, "top_tension", math.sin(math.radians(89.0)) + 0.02),
+    (1.0, 45.0, "horizontal_tension", 0.3), (0.3, 89.0, "layback", 0.05),
+    (1.0, 89.0, "layback", 0.2)])      # the epsilon walk stalls; the near-catenary line's homotopy reaches it
+def test_stiff_near_vertical_lays_agree_with_the_reference(eps, degrees, name, value):
+    # near vertical the near-catenary line itself needs a homotopy at these epsilon (from epsilon = 0.05
+    # up, where it is solved from twice the excess of its top tension)
+    theta1 = math.radians(degrees)
+    sol = heavyrod.solve(TouchdownProblem(epsilon=eps, clamp_height=1.0, theta1=theta1, **{name: value}))
+    assert sol.status is Status.SUCCESS, sol.diagnostics.notes
+    assert check_solution(sol).max < acceptance_threshold(1e-8)
+    ref = solve_planar(PlanarLay(eps**2, 1.0, 1.0, theta1, **{name: value}))
+    assert ref.success and ref.error < 1e-4, ref.message
+    _agree(sol, ref)

@@ -36,7 +36,7 @@ from ..errors import ConvergenceError, InputError, ValidityWarning
 from ..solution import Checks, Diagnostics, RodSolution, Status, check_solution
 from ..touchdown import TouchdownProblem, TouchdownQuantities
 from .collocation import CollocationResult
-from .driver import SolverOptions, acceptance_threshold, accepted, collocate, finite
+from .driver import NEWTON_FAILURES, SolverOptions, acceptance_threshold, accepted, collocate, finite
 from .formulation import system_for
 from .grounded import (GroundedChecks, GroundedSystem, grounded_checks, slide_outputs, solve_sliding, stacked_mesh,
                        suspended_part)
@@ -431,14 +431,15 @@ def _tensioned(problem: TouchdownProblem, options: SolverOptions):
     return start, at
 
 
-def _from_catenary(problem: TouchdownProblem, options: SolverOptions):
+def _from_catenary(problem: TouchdownProblem, options: SolverOptions, deadline: float):
     """(solution of ``problem`` closed by the reference catenary's top tension instead of its vessel input,
-    the path from there to ``problem``): the homotopy in the vessel input from the value it takes on that
-    near-catenary solution (the easy problem at the same epsilon: the composite is a good guess there)
-    linearly to the requested one.  The admissible inputs are intervals, so the path stays in them."""
+    its status, Newton iterations, the path from there to ``problem``): the homotopy in the vessel input
+    from the value it takes on that near-catenary line (solved by :func:`_cold_start`, its own fallbacks
+    included) linearly to the requested one.  The admissible inputs are intervals, so the path stays in
+    them."""
     name, value = problem.vessel_input
     default = dataclasses.replace(problem, top_tension=None, horizontal_tension=None, layback=None)
-    start = _attempt(default, _planar_guess(default), options.loosened(_CONTINUATION_TOL, _CONTINUATION_NODES))
+    start, iterations, status = _cold_start(default, options, [], deadline)
     value0 = default.vessel_input[1] if name == "top_tension" else float(getattr(start, name))
 
     def at(lam: float) -> TouchdownProblem:
@@ -446,7 +447,7 @@ def _from_catenary(problem: TouchdownProblem, options: SolverOptions):
             return problem
         return dataclasses.replace(default, **{name: value0 + lam * (value - value0)})
 
-    return start, at
+    return start, status, iterations, at
 
 
 def solve_touchdown_problem(problem: TouchdownProblem, options: SolverOptions, initial_guess, throw: bool,
@@ -508,29 +509,40 @@ def _cold_start(problem: TouchdownProblem, options: SolverOptions, notes: list[s
     sol = _attempt(planar, _planar_guess(planar), first)
     iterations = sol.result.iterations
     status = _outcome(sol, first.tol)
-    if status is not Status.SUCCESS and planar.epsilon < _EPS_START:
+    folds = []    # the homotopies whose branch turned back: FOLD, unless another one reaches the problem
+    if status is not Status.SUCCESS and planar.epsilon != _EPS_START:
+        # down to a small epsilon, or up to a stiff line, from where the composite is a good guess
         notes.append(f"direct solve failed ({sol.result.status.name}); continuation in epsilon from {_EPS_START}")
         eps0 = dataclasses.replace(planar, epsilon=_EPS_START)
-        start = _attempt(eps0, _planar_guess(eps0), dataclasses.replace(options, mesh_density=1.0))
-        iterations += start.result.iterations
-        if _usable(start, options.tol):
+        if planar.epsilon > _EPS_START:
+            # the start of the way up is solved with the fallbacks of its own (none in epsilon there)
+            start, its, start_status = _cold_start(eps0, options, [], deadline)
+        else:
+            start = _attempt(eps0, _planar_guess(eps0), dataclasses.replace(options, mesh_density=1.0))
+            its, start_status = start.result.iterations, _outcome(start, options.tol)
+        iterations += its
+        if start_status is Status.SUCCESS:
             path = _epsilon_path(planar, _EPS_START)
             sol, its, status = _continue(start, path, options, notes, deadline, "epsilon",
                                          lambda lam, _p=path: _p(lam).epsilon)
             iterations += its
+            folds.append(status is Status.FOLD)
     if status is not Status.SUCCESS and status is not Status.TIME_BUDGET and problem.vessel_input_given:
         # a vessel input far from the catenary's (a slack line, a compressed laid line) on a stiff line:
         # the composite is no guess, but the near-catenary line at the same epsilon is easy
-        start, path = _from_catenary(planar, options)
-        iterations += start.result.iterations
-        if _usable(start, _CONTINUATION_TOL):
+        start, start_status, its, path = _from_catenary(planar, options, deadline)
+        iterations += its
+        if start_status is Status.SUCCESS:
             name = problem.vessel_input[0]
-            notes.append(f"direct solve failed ({sol.result.status.name}); continuation in {name} from its "
-                         f"value on the near-catenary line ({path(0.0).vessel_input[1]:.6g})")
+            notes.append(f"continuation in {name} from its value on the near-catenary line at the same "
+                         f"epsilon ({path(0.0).vessel_input[1]:.6g})")
             sol, its, status = _continue(start, path, options, notes, deadline, f"{name} (units of w L_ref)",
                                          lambda lam, _p=path: _p(lam).vessel_input[1])
             iterations += its
-    if status not in (Status.SUCCESS, Status.TIME_BUDGET, Status.FOLD):
+            folds.append(status is Status.FOLD)
+        else:
+            notes.append(f"the near-catenary line at epsilon = {planar.epsilon:g} failed ({start_status.name})")
+    if status is not Status.SUCCESS and status is not Status.TIME_BUDGET:
         # low tension (a near-vertical lay at the near-catenary tension): the sagbend is wider than the
         # catenary's radius and the composite no guess; start at a higher vessel input and come down
         start, path = _tensioned(planar, options)
@@ -539,12 +551,19 @@ def _cold_start(problem: TouchdownProblem, options: SolverOptions, notes: list[s
             name = problem.vessel_input[0]
             notes.append(f"direct solve failed ({sol.result.status.name}); continuation in "
                          f"{name} from {_TENSION_FACTOR:g} times its value")
-            folded = status is Status.FOLD
             sol, its, status = _continue(start, path, options, notes, deadline, f"{name} (units of w L_ref)",
                                          lambda lam, _p=path: _p(lam).vessel_input[1])
             iterations += its
-            if folded and status is not Status.SUCCESS:
-                status = Status.FOLD
+            folds.append(status is Status.FOLD)
+        else:
+            notes.append(f"the start at {_TENSION_FACTOR:g} times the vessel input's excess failed "
+                         f"({_outcome(start, _CONTINUATION_TOL).name})")
+        if status is not Status.SUCCESS and status is not Status.TIME_BUDGET and any(folds):
+            status = Status.FOLD
+        elif status in NEWTON_FAILURES:
+            # every homotopy start failed: the solve did not find a branch to follow, which is no bare
+            # Newton failure of the problem
+            status = Status.CONTINUATION_FAILED
     if status is Status.SUCCESS and not problem.planar:
         notes.append(f"out-of-plane inputs reached by continuation from the planar solution at epsilon = "
                      f"{eps_lateral:g}")
