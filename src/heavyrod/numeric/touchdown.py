@@ -15,8 +15,9 @@ laid line takes up (zero for planar lays, where the two modes coincide).
 
 Solve path (:func:`solve_touchdown`): a warm start from ``initial_guess`` (a touchdown solution of a
 neighbouring problem) when given; else the planar problem from the planar matched asymptotic composite
-(:mod:`heavyrod.asymptotic.touchdown`), continuation in epsilon from 0.05 if the direct solve fails,
-out-of-plane inputs by continuation from the planar solution at epsilon >= 1e-3 and then continuation
+(:mod:`heavyrod.asymptotic.touchdown`); if the direct solve fails, continuation in epsilon from 0.05
+(down, or up to a stiff line), the homotopy in a given vessel input from its value on the near-catenary
+line at the same epsilon, and the one from twice its excess; out-of-plane inputs by continuation from the planar solution at epsilon >= 1e-3 and then continuation
 in epsilon; a natural-parameter homotopy that stalls is followed on by the pseudo-arclength engine of
 :mod:`.continuation` (a fold of the homotopy ends the solve with Status.FOLD), all within
 ``time_budget``.  A collocation result that is no rod (|t| != 1, ell <= 0) counts as a failed step.
