@@ -169,14 +169,14 @@ def _campaign(n: int, seed: int):
 def test_stiff_tensile_campaign_sample():
     # measured on this fixed sample: 5 of 8 converge; two end where the sagging (tensile) shape
     # turns concave down as eps grows (NO_BRANCH: a stiff rod with an upward top tangent arches), one
-    # (eps = 0.65) in WRONG_BRANCH
+    # (eps = 0.65, the direct solve finds the arch and no tensile start exists) in WRONG_BRANCH
     outcomes = _campaign(8, 3)
     assert sum(o is Status.SUCCESS for o in outcomes) >= 5, outcomes
-    assert all(o in _SPECIFIC + (Status.WRONG_BRANCH, Status.CONTINUATION_FAILED) for o in outcomes), outcomes
+    assert all(o in _SPECIFIC + (Status.WRONG_BRANCH,) for o in outcomes), outcomes
 
 
 @pytest.mark.campaign
 def test_stiff_tensile_campaign():
     outcomes = _campaign(60, 11)
     assert sum(o is Status.SUCCESS for o in outcomes) >= 0.55 * len(outcomes), outcomes
-    assert all(o is not Status.MAX_ITERATIONS for o in outcomes), outcomes
+    assert all(o in _SPECIFIC + (Status.WRONG_BRANCH,) for o in outcomes), outcomes

@@ -175,6 +175,7 @@ class Reached:
 
 
 _EPS_EASY = 0.3        # epsilon where the cubic Hermite guess converges for tensile problems
+_EPS_FLEXIBLE = 0.05   # the second start of the way up (the asymptotic composite's tensile shape)
 
 
 def _route_epsilon(problem: RodProblem, eps0: float | None = None):
@@ -499,6 +500,11 @@ def reach(problem: RodProblem, *, routes=("epsilon", "twist", "tangent"), option
             if lam0 == target:
                 continue
             start = start_solver(start_problem) if given is None else given
+            if not start.converged and name == "eps" and target > lam0 and given is None:
+                # the way up to a stiff rod from a more flexible start, where the requested shape is
+                # the composite's (the Hermite guess at 0.3 may find only the other one)
+                start_problem, family, lam0, target, name = _route_epsilon(problem, _EPS_FLEXIBLE)
+                start = start_solver(start_problem)
             if not start.converged:
                 failures.append((start.status, route, f"route {route}: the start failed ({start.status.name})", None))
                 continue

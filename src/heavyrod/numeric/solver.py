@@ -126,8 +126,9 @@ def solve(problem: RodProblem | TouchdownProblem, *, tol: float = 1e-8, max_node
         if isinstance(reached, NumericSolution):
             return _reached(problem, reached, notes, start)
         # a compressive request says why the arch route stopped (a converged concave-up solution is no answer
-        # to it); a tensile one keeps WRONG_BRANCH unless its branch was seen to end
-        status = reached if compressive or reached in (Status.FOLD, Status.TIME_BUDGET) else solution.status
+        # to it); a tensile one keeps WRONG_BRANCH unless its branch was seen to end (or change shape)
+        status = reached if compressive or reached in (Status.FOLD, Status.NO_BRANCH, Status.TIME_BUDGET) \
+            else solution.status
         solution = NumericSolution(problem, solution.result, status,
                                    dataclasses.replace(solution.diagnostics, notes=tuple(notes)))
     if throw and solution.status is not Status.SUCCESS:
