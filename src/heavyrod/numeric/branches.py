@@ -175,12 +175,13 @@ class Reached:
 
 
 _EPS_EASY = 0.3        # epsilon where the cubic Hermite guess converges for tensile problems
+_EPS_FLEXIBLE = 0.05   # the second start of the way up (the asymptotic composite's tensile shape)
 
 
 def _route_epsilon(problem: RodProblem, eps0: float | None = None):
-    """From epsilon = ``eps0`` (default max(eps, 0.3)) down to eps: (start problem, family, lam0, target,
-    name)."""
-    eps0 = max(problem.epsilon, _EPS_EASY) if eps0 is None else eps0
+    """From epsilon = ``eps0`` (default 0.3) to eps -- down for a flexible rod, up for a stiff one, whose
+    clamp layers are as wide as the rod: (start problem, family, lam0, target, name)."""
+    eps0 = _EPS_EASY if eps0 is None else eps0
     return (dataclasses.replace(problem, epsilon=eps0), lambda lam: dataclasses.replace(problem, epsilon=lam),
             eps0, problem.epsilon, "eps")
 
@@ -384,6 +385,36 @@ def _reach_arch(problem: RodProblem, start_solver: Callable, resolve: Callable, 
     return end, failures
 
 
+_DENSE = 4.0            # mesh density of the final solve when the check failed on the first mesh
+_STIFFEN_FACTOR = 3.0   # epsilon grows by at most this factor per leg of :func:`_stiffen`
+
+
+def _stiffen(family, start: RodSolution, target: float, route: str, options: ContinuationOptions):
+    """Follow epsilon up from ``start`` to ``target`` (:func:`_leg` semantics and return value).
+
+    C grows like eps^2 on a stiff rod (towards eps^2 times the weightless elastica's force), and the
+    steps are taken in the W-norm of (y(0), C, Tw, eps): the way up is cut into legs of at most a factor
+    :data:`_STIFFEN_FACTOR` in epsilon, each with its steps scaled by max(1, |C|) at its start (C grows
+    by at most that factor squared along a leg).  The branch of the start (tensile: sagging below its
+    chord) is kept: as the weight loses its hold the shape may turn to the other side of the chord, and
+    the route then ends in NO_BRANCH at the epsilon of that change (or FOLD, at a fold before it)."""
+    deadline = math.inf if options.max_seconds is None else time.perf_counter() + options.max_seconds
+    branch, current = None, start
+    while current.problem.epsilon < target:
+        lam0 = current.problem.epsilon
+        goal = target if target <= _STIFFEN_FACTOR * lam0 * 1.05 else _STIFFEN_FACTOR * lam0
+        scale = max(1.0, float(np.linalg.norm(current.C)))
+        legs = dataclasses.replace(options, step=options.step * scale, min_step=options.min_step * scale,
+                                   max_step=options.max_step * scale,
+                                   max_seconds=None if math.isinf(deadline)
+                                   else max(deadline - time.perf_counter(), 0.0))
+        branch, end, failure = _leg(family, current, lam0, goal, "eps", route, legs, current.problem.branch)
+        if failure is not None:
+            return branch, None, failure
+        current = cast(RodSolution, end)
+    return branch, current, None
+
+
 def _rotation_leg(problem: RodProblem, solution: RodSolution, resolve: Callable, options: ContinuationOptions,
                   where: str):
     """From ``solution`` (the problem's geometry under a specified torque) to the problem's rotation
@@ -469,15 +500,27 @@ def reach(problem: RodProblem, *, routes=("epsilon", "twist", "tangent"), option
             if lam0 == target:
                 continue
             start = start_solver(start_problem) if given is None else given
+            if not start.converged and name == "eps" and target > lam0 and given is None:
+                # the way up to a stiff rod from a more flexible start, where the requested shape is
+                # the composite's (the Hermite guess at 0.3 may find only the other one)
+                start_problem, family, lam0, target, name = _route_epsilon(problem, _EPS_FLEXIBLE)
+                start = start_solver(start_problem)
             if not start.converged:
                 failures.append((start.status, route, f"route {route}: the start failed ({start.status.name})", None))
                 continue
-            branch, end, failure = _leg(family, start, lam0, target, name, route, route_options)
+            if name == "eps" and target > lam0:
+                branch, end, failure = _stiffen(family, start, target, route, route_options)
+            else:
+                branch, end, failure = _leg(family, start, lam0, target, name, route, route_options)
             if failure is not None:
                 failures.append(failure)
                 continue
             points = len(branch.points)
         final = direct(problem, tol=tol, initial_guess=end)
+        if final.status is Status.CHECK_FAILED:
+            # the error control holds R; on a stiff rod (clamp layers as wide as the rod, a coarse mesh)
+            # the eps^2 R''' term of the Eq. (13) check needs a denser mesh
+            final = direct(problem, tol=tol, initial_guess=end, mesh_density=_DENSE)
         if final.converged:
             how = "reached along the compressive branch from a stiff arch" if route == "arch" else \
                 f"reached along {name} from {lam0:.6g} in {points} points"
