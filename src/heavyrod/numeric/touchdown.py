@@ -501,6 +501,13 @@ def _start(problem: TouchdownProblem, options: SolverOptions, notes: list[str], 
     return _cold_start(problem, options, notes, deadline)
 
 
+def _continue_vessel_input(start, path, options, notes, deadline):
+    """:func:`_continue` along ``path`` (lam -> problem), a homotopy in the vessel input."""
+    name = path(1.0).vessel_input[0]
+    return _continue(start, path, options, notes, deadline, f"{name} (units of w L_ref)",
+                     lambda lam, _p=path: _p(lam).vessel_input[1])
+
+
 def _cold_start(problem: TouchdownProblem, options: SolverOptions, notes: list[str], deadline: float):
     """From the planar asymptotic composite, with continuation (module docstring).  Returns (solution,
     Newton iterations, status: SUCCESS when the target was reached, else why not)."""
@@ -534,11 +541,9 @@ def _cold_start(problem: TouchdownProblem, options: SolverOptions, notes: list[s
         start, start_status, its, path = _from_catenary(planar, options, deadline)
         iterations += its
         if start_status is Status.SUCCESS:
-            name = problem.vessel_input[0]
-            notes.append(f"continuation in {name} from its value on the near-catenary line at the same "
-                         f"epsilon ({path(0.0).vessel_input[1]:.6g})")
-            sol, its, status = _continue(start, path, options, notes, deadline, f"{name} (units of w L_ref)",
-                                         lambda lam, _p=path: _p(lam).vessel_input[1])
+            notes.append(f"continuation in {problem.vessel_input[0]} from its value on the near-catenary "
+                         f"line at the same epsilon ({path(0.0).vessel_input[1]:.6g})")
+            sol, its, status = _continue_vessel_input(start, path, options, notes, deadline)
             iterations += its
             folds.append(status is Status.FOLD)
         else:
@@ -549,11 +554,9 @@ def _cold_start(problem: TouchdownProblem, options: SolverOptions, notes: list[s
         start, path = _tensioned(planar, options)
         iterations += start.result.iterations
         if _usable(start, _CONTINUATION_TOL):
-            name = problem.vessel_input[0]
             notes.append(f"direct solve failed ({sol.result.status.name}); continuation in "
-                         f"{name} from {_TENSION_FACTOR:g} times its value")
-            sol, its, status = _continue(start, path, options, notes, deadline, f"{name} (units of w L_ref)",
-                                         lambda lam, _p=path: _p(lam).vessel_input[1])
+                         f"{problem.vessel_input[0]} from {_TENSION_FACTOR:g} times its value")
+            sol, its, status = _continue_vessel_input(start, path, options, notes, deadline)
             iterations += its
             folds.append(status is Status.FOLD)
         else:
