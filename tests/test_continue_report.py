@@ -48,6 +48,33 @@ def test_fold_of_the_held_load_bounds_the_critical_value():
     assert critical_point(_doc([True, False, False, False], [("fold", "phi1", 3)]))["index"] == 1
 
 
+def test_a_critical_point_on_unresolved_verdicts_says_so():
+    """The critical point is resolved only when every verdict from the start to it is (located folds
+    excepted: a fold's own verdict sits at a zero eigenvalue or lift-off determinant); else it names the
+    unresolved points and says what that means."""
+    def with_resolved(doc, resolved, special=None):
+        for p, r in zip(doc["points"], resolved):
+            p.update(stability_resolved=r, stability_edges=[480, 960] if r is False else [120, 240], special=None)
+        for i in special or ():
+            doc["points"][i]["special"] = "fold"
+        return doc
+
+    c = critical_point(with_resolved(_doc([True, True, False, False]), [True, True, True, False]))
+    assert c["resolved"] and c["unresolved_points"] == [] and "note" not in c
+    c = critical_point(with_resolved(_doc([True, True, False, False]), [True, False, True, True]))
+    assert not c["resolved"] and c["unresolved_points"] == [1]
+    assert "points 1" in c["note"] and "960 edges" in c["note"] and "earlier or later" in c["note"]
+    # the unstable point itself unresolved
+    c = critical_point(with_resolved(_doc([True, True, False, False]), [True, True, False, True]))
+    assert not c["resolved"] and c["unresolved_points"] == [2]
+    # a located fold of the held load: its own undecided verdict does not count, the points before do
+    doc = with_resolved(_doc([True] * 5, [("fold", "phi1", 3)]), [True, True, True, False, False], special=[3])
+    c = critical_point(doc)
+    assert (c["kind"], c["index"], c["resolved"]) == ("fold", 3, True)
+    doc = with_resolved(_doc([True] * 5, [("fold", "phi1", 3)]), [True, None, False, False, True], special=[3])
+    assert critical_point(doc)["unresolved_points"] == [2]
+
+
 def test_layer_mesh_unchanged_without_curvature_and_graded_along_it():
     plain = layer_mesh(200, 0.05)
     np.testing.assert_array_equal(plain, layer_mesh(200, 0.05, curvature=None))

@@ -79,13 +79,39 @@ def test_an_unresolved_verdict_is_refined_then_flagged(monkeypatch):
     real = assess_module.assess
 
     def unresolved(solution, n_edges=240, control=None):
+        # the two discretisations disagree (a coarse index one higher)
         seen.append(n_edges)
-        return dataclasses.replace(real(solution, n_edges, control), resolved=False)
+        v = real(solution, n_edges, control)
+        return dataclasses.replace(v, resolved=False, coarse=dataclasses.replace(v.coarse, index=v.fine.index + 1))
 
     monkeypatch.setattr(assess_module, "assess", unresolved)
     doc = assess_module.stability_document(sol, max_edges=960)
     assert seen == [240, 480, 960]
     assert doc["stability_resolved"] is False and doc["stability_edges"] == [480, 960]
     assert doc["stability_note"].startswith("NOT resolved at 480 and 960 edges")
+    assert doc["stability_seconds"] > 0.0
     seen.clear()
     assert "stability_note" in assess_module.stability_document(sol) and seen == [240]
+
+
+def test_a_verdict_unresolved_by_the_lift_off_test_alone_is_not_refined(monkeypatch):
+    """The lift-off test does not depend on the edges: a verdict whose discretisation is resolved and whose
+    lift-off determinant is not (at a fold of the touchdown branch) is flagged at once, not recomputed."""
+    import dataclasses
+    import importlib
+
+    import heavyrod
+    from heavyrod.problem import RodProblem
+
+    assess_module = importlib.import_module("heavyrod.stability.assess")
+    sol = heavyrod.solve(RodProblem.from_angles(0.2, (0.7, 0.3, 0.0), 0.35, 0.0))
+    seen = []
+    real = assess_module.assess
+
+    def liftoff_undecided(solution, n_edges=240, control=None):
+        seen.append(n_edges)
+        return dataclasses.replace(real(solution, n_edges, control), resolved=False)
+
+    monkeypatch.setattr(assess_module, "assess", liftoff_undecided)
+    verdict = assess_module.assess_refined(sol, max_edges=960)
+    assert seen == [240] and verdict.resolved is False and verdict.n_edges == 240

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import heavyrod
-from heavyrod.numeric.branches import follow_problem, twist_functionals
+from heavyrod.numeric.branches import follow_problem, twist_functionals, twisting_moment_of
 from heavyrod.numeric.continuation import ContinuationOptions, follow
 from heavyrod.numeric.touchdown import solve_touchdown
 from heavyrod.problem import RodProblem, SpecifiedRotation, SpecifiedTorque
@@ -200,3 +200,61 @@ def test_torque_control_of_a_touchdown_lay_loses_stability_at_the_maximum_of_Q(t
     assert [v.index for v in rotation] == [0, 0] and [v.index for v in torque] == [0, 1]
     assert torque[1].control == "torque" and not torque[1].liftoff.stable and torque[1].fine.index == 0
     assert Q[1] < Q[0]          # Q falls at the second point: its maximum lies between the two
+
+
+@pytest.fixture(scope="module")
+def q_branches():
+    """The touchdown lay near its maximum of Q: the branch in phi1 from 58 to 66 rad (Q reported as a
+    functional), and the torque-controlled branch through the same state at 58 rad, followed in Q
+    (``SpecifiedTorque`` of the reference length: Tw_ref, proportional to Q) up to where it turns back."""
+    problem = touchdown()
+
+    def rotation(lam):
+        return dataclasses.replace(problem, twist=SpecifiedRotation(lam))
+
+    functionals = twist_functionals(problem, "phi1")
+    near = follow(rotation, solve_touchdown(problem), 0.0, 58.0, parameter="phi1", functionals=functionals,
+                  options=ContinuationOptions(step=0.5, max_step=5.0, max_points=40), stability=None)
+    assert near.completed
+    start = near.points[-1].solution
+    in_phi1 = follow(rotation, start, 58.0, 66.0, parameter="phi1", functionals=functionals,
+                     options=ContinuationOptions(step=0.5, max_step=1.0, max_points=12), stability=None)
+    lam0 = start.total_twist / start.suspended_length          # Tw_ref: the span's Tw is Tw_ref ell
+    held = dataclasses.replace(problem, twist=SpecifiedTorque(lam0))
+
+    def torque(lam):
+        return dataclasses.replace(problem, twist=SpecifiedTorque(lam))
+
+    in_q = follow(torque, solve_touchdown(held, initial_guess=start, tol=1e-6), lam0, 1.03 * lam0,
+                  parameter="twisting_moment", functionals=twist_functionals(held, "twisting_moment"),
+                  options=ContinuationOptions(step=0.5, max_step=1.0, max_points=6),
+                  stability=lambda s: assess(s, EDGES))
+    return in_phi1, in_q
+
+
+def test_torque_controlled_touchdown_branch_exchanges_stability_at_the_extremum_of_Q(q_branches):
+    """Followed in the held moment Q, the touchdown branch turns back at the maximum of Q, and the index
+    changes there by one (Maddocks): the lift-off turns unstable, the held span stays stable.  The same
+    state is the extremum of Q that the branch in phi1 reports (``"twisting_moment"``, between the
+    verdicts at 62.0 and 63.97 rad), independently located; the extremum of Tw is elsewhere (76.09 rad)."""
+    in_phi1, in_q = q_branches
+    ratios = [twisting_moment_of(p.solution) / p.lam for p in in_q.points]
+    assert np.ptp(ratios) < 1e-9 * abs(ratios[0])              # the parameter is Q, up to a constant
+    folds = in_q.folds("twisting_moment")
+    assert in_q.success and len(folds) == 1
+    assert all(p.lam <= folds[0].lam for p in in_q.points)   # a maximum of Q: the branch turns back
+    assert assert_exchange_rule(in_q, "twisting_moment") == 1
+    before = [p for p in in_q.points[:folds[0].index] if p.special is None]
+    after = [p for p in in_q.points[folds[0].index + 1:] if p.special is None]
+    assert before and after
+    assert all(p.stability.index == 0 and p.stability.liftoff.stable for p in before)
+    assert all(p.stability.index == 1 and p.stability.fine.index == 0 and not p.stability.liftoff.stable
+               for p in after)
+    assert all(p.stability.control == "torque" for p in in_q.points)
+    # the branch in phi1 reports the same extremum of Q, and no extremum of Tw near it
+    reported = in_phi1.folds("twisting_moment")
+    assert len(reported) == 1 and not in_phi1.folds("total_twist")
+    at = in_phi1.points[reported[0].index]
+    fold_phi1 = in_q.points[folds[0].index].functionals["phi1"]
+    assert 62.0 < at.lam < 63.97 and at.lam == pytest.approx(fold_phi1, abs=5e-3)
+    assert reported[0].value == pytest.approx(twisting_moment_of(in_q.points[folds[0].index].solution), rel=1e-7)

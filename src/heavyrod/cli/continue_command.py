@@ -85,10 +85,26 @@ def _summary(doc: dict) -> str:
         lines.append("  no fold or branch point on the branch")
     first = doc["first_instability"]
     lines.append(f"  stability: {doc['stability']}" if first is None else
-                 f"  first unstable point {first['index']}: {doc['param']} = {first['value']:.8g}")
+                 f"  first unstable point {first['index']}: {doc['param']} = {first['value']:.8g}"
+                 + ("" if first["stability_resolved"] is not False else " (verdict NOT resolved)"))
+    unresolved = doc.get("unresolved_points") or []
+    if unresolved:
+        lines.append(f"  WARNING: {len(unresolved)} of {doc['n_points']} stability verdicts NOT resolved even after "
+                     f"refinement (points {_ranges(unresolved)}); they may be discretisation artefacts")
     if "critical_clamp_rotation" in doc:
         lines.append(_lay_table(doc))
     return "\n".join(lines)
+
+
+def _ranges(indices: list[int]) -> str:
+    """'3, 7-9, 12' from [3, 7, 8, 9, 12]."""
+    runs: list[list[int]] = []
+    for i in indices:
+        if runs and i == runs[-1][-1] + 1:
+            runs[-1].append(i)
+        else:
+            runs.append([i])
+    return ", ".join(str(r[0]) if len(r) == 1 else f"{r[0]}-{r[-1]}" for r in runs)
 
 
 def _lay_table(doc: dict) -> str:
@@ -113,6 +129,8 @@ def _lay_table(doc: dict) -> str:
                  "branch_point": "at a branch point (the stability index changes without a fold)",
                  "first_unstable_point": "at the first unstable point (to within one step)"}[critical["kind"]]
         out.append(f"  loss of stability {where}, point {critical['index']}")
+        if not critical["resolved"]:
+            out.append(f"  WARNING: the critical point {critical['note']}")
     elif rot is None:
         out.append(f"  critical values: {doc['stability'] if doc['stability'] else 'n/a'}"
                    if (doc.get("stability") or "").startswith("not") else "  no loss of stability on the branch")
@@ -128,7 +146,10 @@ def continue_command(case: CaseFile = None, eps: Eps = None, kappa: Kappa = None
                      tol: Tol = None, max_nodes: MaxNodes = None, json_path: JsonPath = None,
                      csv_path: CsvPath = None, plot_path: PlotPath = None,
                      shape_plot_path: ShapePlotPath = None) -> None:
-    """Follow a branch of equilibria in one parameter (pseudo-arclength), through folds."""
+    """Follow a branch of equilibria in one parameter (pseudo-arclength), through folds.
+
+    Every point gets a stability verdict; one not resolved at 240 edges is refined to 480 and 960 edges, and one still unresolved is flagged (stability_resolved false, a warning in the summary; a critical point resting on it says so).
+    """
     from ..config import load_toml
     from ..lay.branch import is_lay_mapping
 
@@ -163,7 +184,8 @@ def continue_command(case: CaseFile = None, eps: Eps = None, kappa: Kappa = None
 def _start_failed(param, to, start) -> tuple[dict, bool, ShapeWriter | None]:
     doc = {"param": param, "target": to, "completed": False, "stop_reason": "start_failed",
            "message": f"the starting solve did not converge ({start.status.name}): {start.message}",
-           "points": [], "special_points": [], "first_instability": None, "n_points": 0, "corrector_solves": 0,
+           "points": [], "special_points": [], "first_instability": None, "unresolved_points": [], "n_points": 0,
+           "corrector_solves": 0,
            "seconds": 0.0, "stability": None}
     return doc, False, None
 
@@ -226,7 +248,10 @@ def _follow_lay(mapping, param, to, options) -> tuple[dict, bool, ShapeWriter | 
     target_user = setup.parameter.to_user(setup.target)
     if not start.converged:
         return _start_failed(param, to, start)
-    key = {"vessel.clamp_rotation": "phi1", "vessel.clamp_torque": "total_twist"}.get(param, param)
+    # the name of the held load on the branch: the clamp torque is Q itself, which for the touchdown model
+    # is not proportional to the suspended span's Tw (its length changes along the branch)
+    torque_key = "twisting_moment" if setup.model == "touchdown" else "total_twist"
+    key = {"vessel.clamp_rotation": "phi1", "vessel.clamp_torque": torque_key}.get(param, param)
     # under a current the load has no energy: no stability verdict (heavyrod.stability.assess refuses)
     # nor for an extensible rod (its second variation has no axial strain)
     energy = getattr(setup.problem, "current", None) is None and setup.problem.axial_compliance == 0.0

@@ -23,13 +23,20 @@ __all__ = ["branch_document", "critical_point", "branch_csv", "save_branch_plot"
            "save_shape_plot", "POINT_KEYS"]
 
 POINT_KEYS = ("value", "phi1_deg", "total_twist", "twisting_moment", "min_tension", "max_bending_moment",
-              "stable", "stability_index", "min_eigenvalue", "stability_resolved", "special", "arclength",
-              "check_residual")
+              "stable", "stability_index", "min_eigenvalue", "stability_resolved", "stability_edges", "special",
+              "arclength", "check_residual")
 
 
 def _finite(x) -> float | None:
     x = float(x)
     return x if math.isfinite(x) else None
+
+
+def _edges(verdict) -> list[int] | None:
+    """[N/2, N]: the edges of the two discretisations of a verdict (N up to 960 after refinement)."""
+    if verdict is None or not hasattr(verdict, "coarse"):
+        return None
+    return [int(verdict.coarse.n_edges), int(verdict.fine.n_edges)]
 
 
 def _point(point, to_user, scales_of) -> dict:
@@ -47,6 +54,7 @@ def _point(point, to_user, scales_of) -> dict:
             "stability_index": None if verdict is None else int(verdict.index),
             "min_eigenvalue": None if verdict is None else _finite(verdict.min_eigenvalue),
             "stability_resolved": None if verdict is None else getattr(verdict, "resolved", None),
+            "stability_edges": _edges(verdict),
             "special": point.special, "arclength": _finite(point.arclength), "check_residual": _finite(point.check)}
 
 
@@ -76,15 +84,17 @@ def branch_document(branch: Branch, *, param: str, to_user, stability_available:
            "points": points, "special_points": special,
            "first_instability": None if first is None else {
                "index": first, "value": points[first]["value"], "phi1_deg": points[first]["phi1_deg"],
-               "total_twist": points[first]["total_twist"], "twisting_moment": points[first]["twisting_moment"]},
+               "total_twist": points[first]["total_twist"], "twisting_moment": points[first]["twisting_moment"],
+               "stability_resolved": points[first]["stability_resolved"]},
+           "unresolved_points": [i for i, p in enumerate(points) if p["stability_resolved"] is False],
            "stability": method if stability_available else
            "not assessed (heavyrod.stability is not installed): stable and stability_index are null",
            "n_points": len(points), "corrector_solves": branch.solves, "newton_iterations": branch.iterations,
            "rejected_steps": branch.rejected, "seconds": branch.seconds,
            "units": "dimensionless (Eqs. 6-9)" if scales_of is None else "SI: N, N m (phi1 in deg, Tw in turns)"}
-    # the fold of the held load: phi1 on a branch under rotation control, Tw under torque control
-    rotation = bool(branch.points) and cast(Any, branch.points[0].solution).problem.rotation_specified
-    doc["fold_parameter"] = "phi1" if rotation else "total_twist"
+    # the fold of the held load -- the continuation parameter's: phi1 under rotation control, Tw (Q for
+    # a touchdown lay) under torque control, or another load followed with the twist held
+    doc["fold_parameter"] = branch.parameter
     if scales_of is not None:   # a lay case: the loss of stability in SI
         critical = critical_point(doc)
         doc["critical_point"] = critical
@@ -98,13 +108,18 @@ def critical_point(doc: dict) -> dict | None:
 
     * the first unstable point, or the located branch point or fold at that change of verdict (to the
       location tolerance in arclength; else to within one step);
-    * the first fold of the load that is held: of phi1 under rotation control, of Tw under torque
-      control (``doc["fold_parameter"]``).  There the index changes by one (Maddocks 1987), so a branch
-      stable up to it is unstable past it, and beyond it there is no equilibrium nearby: the rod jumps.
+    * the first fold of the load that is held, the continuation parameter (``doc["fold_parameter"]``:
+      phi1 under rotation control, Tw -- Q for a touchdown lay -- under torque control).  There the
+      index changes by one (Maddocks 1987), so a branch stable up to it is unstable past it, and beyond
+      it there is no equilibrium nearby: the rod jumps.
 
     Returns None when neither exists, else ``kind`` ("fold", "branch_point" or "first_unstable_point"),
     ``parameter`` (of a special point), ``index`` into the points, ``value``, ``phi1_deg``,
-    ``total_twist``, ``twisting_moment``.
+    ``total_twist``, ``twisting_moment``; ``resolved``: every verdict it rests on -- those of the points
+    up to it, located folds excepted (the smallest eigenvalue or the lift-off determinant passes
+    through 0 at a fold, so its own verdict is undecided by nature) -- is resolved; ``unresolved_points``
+    the indices of those that are not (an instability may hide there: the critical value is then not
+    reliable, and ``note`` says so).
     """
     candidates = []
     first = doc["first_instability"]
@@ -125,8 +140,21 @@ def critical_point(doc: dict) -> dict | None:
         return None
     index, kind, parameter = min(candidates)
     pt = doc["points"][index]
-    return {"kind": kind, "parameter": parameter, "index": index, "value": pt["value"], "phi1_deg": pt["phi1_deg"],
-            "total_twist": pt["total_twist"], "twisting_moment": pt["twisting_moment"]}
+    unresolved = [i for i, p in enumerate(doc["points"][:index + 1])
+                  if p.get("stability_resolved") is False and p.get("special") != "fold"]
+    out = {"kind": kind, "parameter": parameter, "index": index, "value": pt["value"], "phi1_deg": pt["phi1_deg"],
+           "total_twist": pt["total_twist"], "twisting_moment": pt["twisting_moment"],
+           "resolved": not unresolved, "unresolved_points": unresolved}
+    if unresolved:
+        out["note"] = (f"rests on unresolved stability verdicts (points {', '.join(map(str, unresolved))}: not "
+                       f"resolved even at {_max_edges(doc, unresolved)} edges): the branch may lose stability "
+                       f"earlier or later than reported; assess those points with "
+                       f"heavyrod.stability.assess(solution, n_edges=...) at more edges")
+    return out
+
+
+def _max_edges(doc: dict, indices) -> int:
+    return max((doc["points"][i].get("stability_edges") or [0, 0])[1] for i in indices)
 
 
 def branch_csv(doc: dict) -> str:
@@ -135,8 +163,15 @@ def branch_csv(doc: dict) -> str:
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(("index",) + POINT_KEYS)
     for i, p in enumerate(doc["points"]):
-        writer.writerow([i] + ["" if p[k] is None else p[k] for k in POINT_KEYS])
+        writer.writerow([i] + [_cell(k, p[k]) for k in POINT_KEYS])
     return out.getvalue()
+
+
+def _cell(key: str, value):
+    """A CSV cell: empty for null, the finer discretisation's edges N for ``stability_edges``."""
+    if value is None:
+        return ""
+    return value[1] if key == "stability_edges" else value
 
 
 def _segments(x, y, stable):

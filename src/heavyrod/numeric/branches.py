@@ -27,11 +27,12 @@ from ..geometry import angles_from_tangent, tangent_from_angles
 from ..problem import Branch as CatenaryBranch
 from ..problem import RodProblem, SpecifiedRotation, SpecifiedTorque
 from ..solution import RodSolution, Status
+from ..touchdown import TouchdownProblem
 from .continuation import Branch, BranchStatus, ContinuationOptions, follow
 from .ends import vec3
 
-__all__ = ["Parameter", "PARAMETERS", "follow_problem", "twist_functionals", "phi1_of", "stability_function",
-           "Reached", "reach", "HOMOTOPIES", "ROUTES", "arch_tangents"]
+__all__ = ["Parameter", "PARAMETERS", "follow_problem", "twist_functionals", "twisting_moment_of", "phi1_of",
+           "stability_function", "Reached", "reach", "HOMOTOPIES", "ROUTES", "arch_tangents"]
 
 
 @dataclass(frozen=True)
@@ -101,12 +102,14 @@ def phi1_of(solution: RodSolution) -> float:
 
 
 def stability_function():
-    """``heavyrod.stability.assess`` when that module is installed, else None."""
+    """The verdict of ``heavyrod.stability`` when that module is installed (:func:`~heavyrod.stability.
+    assess_refined`: an unresolved verdict is recomputed at 480 and 960 edges, as ``--stability`` does),
+    else None."""
     try:
-        from ..stability import assess
+        from ..stability import assess_refined
     except ImportError:
         return None
-    return assess
+    return assess_refined
 
 
 def _controlled(solution: RodSolution, control: str | None, solve) -> RodSolution:
@@ -148,10 +151,23 @@ def follow_problem(solution: RodSolution, name: str, target: float, *,
                   stability=verdict_of)
 
 
+def twisting_moment_of(solution) -> float:
+    """The twisting moment Q in the units of the problem followed: a touchdown solution's is in reference
+    units (Q ell^2 of its span's own units, w L^2 with L the suspended length ell)."""
+    ell = getattr(solution, "suspended_length", None)
+    return float(solution.twisting_moment) * (1.0 if ell is None else float(ell) ** 2)
+
+
 def twist_functionals(problem, key: str) -> dict[str, Callable]:
-    """The reported scalar of the other twist control, whose extrema are folds there: Tw under rotation
-    control, phi1 under torque control (none when it is the continuation parameter ``key`` itself)."""
-    functionals = {"total_twist": lambda s: s.total_twist} if problem.rotation_specified else {"phi1": phi1_of}
+    """The reported scalars of the other twist control, whose extrema are its folds: Tw under rotation
+    control, phi1 under torque control (none when it is the continuation parameter ``key`` itself).  A
+    touchdown problem under rotation control reports Q (``"twisting_moment"``) as well: its suspended
+    length changes along the branch, so Tw is not proportional to Q there, and the torque control's
+    index changes at the extremum of Q, not of Tw (docs/stability.md, "Touchdown solutions")."""
+    functionals: dict[str, Callable] = ({"total_twist": lambda s: s.total_twist} if problem.rotation_specified
+                                        else {"phi1": phi1_of})
+    if problem.rotation_specified and isinstance(problem, TouchdownProblem):
+        functionals["twisting_moment"] = twisting_moment_of
     functionals.pop(key, None)
     return functionals
 

@@ -566,8 +566,7 @@ class _Engine:
             normal = self.weights(base.z.size) * tau.z
             new = self.correct(base, lambda x, _b=base, _t=tau, _d=ds: _b.state(x) + _d * _t.state(x),
                                base.result.p + ds * tau.p, normal, base.z, ds)
-            # a corrector that lands farther from the prediction than the step has jumped (branches)
-            if new is None or self.norm(new.z - base.z - ds * tau.z) > (10.0 if tau.approximate else 1.0) * ds:
+            if new is None or self._jumped(new, base, tau, ds):
                 self.rejected += 1
                 ds *= 0.5
                 if ds < opts.min_step:
@@ -586,7 +585,8 @@ class _Engine:
 
     def milestone(self, base: _Point, tau: _Direction) -> _Point | None:
         """The point at lam = target when a natural-parameter step from ``base`` along ``tau`` reaches it
-        within the maximum step; else None (also when the step fails)."""
+        within the maximum step; else None (also when the step fails, or when it lands farther from its
+        prediction than the step is long: across a fold of lam, on another branch)."""
         lam, dlam = base.public.lam, tau.p[-1]
         gap = self.target - lam
         if dlam == 0.0 or gap / dlam <= 0.0 or gap / dlam > self.options.max_step:
@@ -594,8 +594,16 @@ class _Engine:
         t = gap / dlam
         normal = np.zeros(base.z.size)
         normal[-1] = 1.0
-        return self.correct(base, lambda x, _b=base, _t=tau: _b.state(x) + t * _t.state(x),
-                            base.result.p + t * tau.p, normal, base.z, gap)
+        new = self.correct(base, lambda x, _b=base, _t=tau: _b.state(x) + t * _t.state(x),
+                           base.result.p + t * tau.p, normal, base.z, gap)
+        if new is not None and self._jumped(new, base, tau, t):
+            self.rejected += 1
+            return None
+        return new
+
+    def _jumped(self, new: _Point, base: _Point, tau: _Direction, ds: float) -> bool:
+        """A corrector that lands farther from the prediction than the step has jumped (branches)."""
+        return self.norm(new.z - base.z - ds * tau.z) > (10.0 if tau.approximate else 1.0) * ds
 
     # -- events -------------------------------------------------------------------------------------
     def events(self):

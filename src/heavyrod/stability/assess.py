@@ -22,11 +22,11 @@ from ..solution import RodSolution
 from .discrete import DiscreteRod, layer_mesh
 from .liftoff import LiftOff, liftoff_test
 
-__all__ = ["Stability", "Resolution", "assess", "stability_document", "discrete_rod", "DEFAULT_EDGES",
-           "MAX_REFINED_EDGES"]
+__all__ = ["Stability", "Resolution", "assess", "assess_refined", "unresolved_note", "stability_document",
+           "discrete_rod", "DEFAULT_EDGES", "MAX_REFINED_EDGES"]
 
 DEFAULT_EDGES = 240          # edges of the fine discretisation (the coarse one has half)
-MAX_REFINED_EDGES = 960      # the CLI refines an unresolved verdict up to this many edges
+MAX_REFINED_EDGES = 960      # the CLI refines an unresolved verdict up to this many edges (assess_refined)
 _ZERO = 1e-9                 # |eigenvalue| below this x the spectrum's scale counts as zero (undecided)
 _MIN_LAYER = 1e-4            # layer widths below this are floored (a mesh cannot resolve them anyway)
 _MAX_DEVIATION = 0.05        # rad: a discrete equilibrium farther than this from the sampled one is another state
@@ -281,13 +281,37 @@ def _resolved(coarse: Resolution, fine: Resolution) -> bool:
 
 
 
+def assess_refined(solution: RodSolution, n_edges: int = DEFAULT_EDGES, max_edges: int | None = MAX_REFINED_EDGES,
+                   control: str | None = None) -> Stability:
+    """:func:`assess`, recomputed with twice the edges, up to ``max_edges`` (None: no refinement), while
+    its discretisation is not resolved (the two resolutions disagree, a discrete equilibrium strays, or
+    the smallest eigenvalue is within its discretisation error of 0).  A verdict unresolved only by the
+    lift-off test (its determinant within its differencing error: at a fold of the touchdown branch) is
+    not refined: that test does not depend on the edges.  ``seconds`` is the time of all the passes; a
+    verdict still not resolved keeps ``resolved`` false."""
+    st = assess(solution, n_edges, control)
+    seconds = st.seconds
+    while not _resolved(st.coarse, st.fine) and max_edges is not None and 2 * st.n_edges <= max_edges:
+        st = assess(solution, 2 * st.n_edges, control)
+        seconds += st.seconds
+    return dataclasses.replace(st, seconds=seconds)
+
+
+def unresolved_note(st: Stability) -> str:
+    """What an unresolved verdict means and what to do (``stability_note`` of the JSON documents)."""
+    return (f"NOT resolved at {st.coarse.n_edges} and {st.n_edges} edges (the indices differ, a discrete "
+            f"equilibrium strays from the solution, the smallest eigenvalue is within its discretisation error "
+            f"of 0, or the lift-off test is within its differencing error): the verdict may be an artefact; "
+            f"refine with heavyrod.stability.assess(solution, n_edges=...)")
+
+
 def stability_document(solution: RodSolution, n_edges: int = DEFAULT_EDGES, max_edges: int | None = None) -> dict:
     """The ``--stability`` keys of the JSON documents: :meth:`Stability.to_dict` for a successful
     solution, the same keys with null values (and the reason) otherwise.
 
-    ``max_edges``: while the verdict is not resolved, it is recomputed with twice the edges, up to this
-    many (default: no refinement); a verdict still not resolved is flagged (``stability_resolved``
-    false, and ``stability_note`` says what to do), never passed off as resolved."""
+    ``max_edges``: an unresolved verdict is refined up to this many edges (:func:`assess_refined`;
+    default: no refinement); a verdict still not resolved is flagged (``stability_resolved`` false, and
+    ``stability_note`` says what to do), never passed off as resolved."""
     if not solution.success:
         return {"stable": None, "stability_index": None, "min_eigenvalue": None,
                 "stability_method": f"not assessed: the solve did not converge ({solution.status.name})"}
@@ -295,16 +319,8 @@ def stability_document(solution: RodSolution, n_edges: int = DEFAULT_EDGES, max_
         return {"stable": None, "stability_index": None, "min_eigenvalue": None,
                 "stability_method": "not assessed: under a current the load has no energy (the drag is not "
                                     "conservative), so the energy test does not apply"}
-    st = assess(solution, n_edges)
-    seconds = st.seconds
-    while not st.resolved and max_edges is not None and 2 * st.n_edges <= max_edges:
-        st = assess(solution, 2 * st.n_edges)
-        seconds += st.seconds
-    doc = {**st.to_dict(), "stability_seconds": seconds}
+    st = assess_refined(solution, n_edges, max_edges)
+    doc = {**st.to_dict(), "stability_seconds": st.seconds}
     if not st.resolved:
-        doc["stability_note"] = (f"NOT resolved at {st.coarse.n_edges} and {st.n_edges} edges (the indices differ, "
-                                 f"a discrete equilibrium strays from the solution, the smallest eigenvalue is "
-                                 f"within its discretisation error of 0, or the lift-off test is within its "
-                                 f"differencing error): the verdict may be an artefact; refine with "
-                                 f"heavyrod.stability.assess(solution, n_edges=...)")
+        doc["stability_note"] = unresolved_note(st)
     return doc
