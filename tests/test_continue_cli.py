@@ -50,6 +50,11 @@ def test_outputs_and_exit_0_at_the_target(tmp_path):
     if "not assessed" in str(doc["stability"]):
         assert all(p["stable"] is None and p["stability_index"] is None for p in doc["points"])
         assert doc["first_instability"] is None
+    else:   # each verdict says whether it is resolved and at how many edges (refined only when it is not)
+        assert doc["unresolved_points"] == [i for i, p in enumerate(doc["points"]) if not p["stability_resolved"]]
+        assert all(p["stability_edges"] in ([120, 240], [240, 480], [480, 960]) for p in doc["points"])
+        assert rows[0]["stability_edges"] == str(doc["points"][0]["stability_edges"][1])
+        assert doc["fold_parameter"] == "phi1"
 
 
 def test_exit_0_at_max_points_without_reaching(tmp_path):
