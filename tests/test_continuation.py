@@ -282,6 +282,28 @@ def test_index_change_at_a_fold_is_not_a_branch_point():
     assert branch.points[0].stability.index == 0 and branch.points[-1].stability.index == 1
 
 
+def test_a_located_fold_of_lam_gets_the_verdict_at_fold():
+    """A stability function with ``at_fold`` (heavyrod.stability's, which skips the refinement there:
+    the verdict sits at a zero eigenvalue) gives the verdict of the located fold of lam, and only there."""
+    calls = []
+
+    class Verdicts:
+        def __call__(self, s):
+            calls.append("point")
+            return _Verdict(s.result.y[1, 0] <= 4.0, int(s.result.y[1, 0] > 4.0))
+
+        def at_fold(self, s):
+            calls.append("fold")
+            return _Verdict(True, 0, resolved=False)
+
+    branch = follow(Bratu, _bratu_start(), 0.5, 4.0, parameter="lam", stability=Verdicts(),
+                    options=ContinuationOptions(step=0.3, max_points=25, tol=1e-9, locate_tol=1e-6))
+    fold = branch.folds("lam")
+    assert len(fold) == 1 and calls.count("fold") == 1
+    assert branch.points[fold[0].index].stability.resolved is False
+    assert calls.count("point") == len(branch.points) - 1
+
+
 def test_unresolved_verdicts_place_no_branch_point():
     branch = follow(Bratu, _bratu_start(), 0.5, 3.0, parameter="lam",
                     stability=lambda s: _Verdict(True, int(s.result.y[1, 0] > 2.0), resolved=False),

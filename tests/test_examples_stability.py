@@ -132,3 +132,33 @@ def test_hockling_cable_on_a_touchdown_floor_loses_stability_at_its_fold(tmp_pat
     assert doc["critical_clamp_rotation"] / TURN == pytest.approx(15.054, abs=1e-3)
     assert doc["critical_point"]["kind"] == "fold" and doc["critical_point"]["parameter"] == "phi1"
     assert doc["critical_twisting_moment"] == pytest.approx(29.48e3, rel=1e-3)
+
+
+@pytest.mark.slow
+def test_hockling_cable_on_a_touchdown_floor_torque_held_loses_stability_at_the_maximum_of_Q(tmp_path):
+    """The touchdown cable with the clamp torque held, followed in it from 29.3 kN m: Q passes both folds
+    in phi1 (15.054, 15.007 turns) with the index unchanged, and the index changes by one at the maximum
+    of Q (29.660 kN m, 15.021 turns), the critical point of the torque-held lay (docs/stability.md)."""
+    case = tmp_path / "t.toml"
+    case.write_text(HOCKLING.read_text().replace('model = "clamped"', 'model = "touchdown"')
+                    .replace('clamp_rotation = "0 deg"', 'clamp_torque = "29.3 kN*m"'))
+    js = tmp_path / "t.json"
+    res = CliRunner().invoke(app, ["continue", str(case), "--param", "vessel.clamp_torque", "--to", "29.7 kN*m",
+                                   "--step", "0.002", "--max-points", "10", "--json", str(js)])
+    assert res.exit_code == 0, res.output
+    doc = json.loads(js.read_text())
+    assert doc["fold_parameter"] == "twisting_moment"
+    phi1_folds = [sp for sp in doc["special_points"] if sp["kind"] == "fold" and sp["parameter"] == "phi1"]
+    assert [round(sp["phi1_deg"] / 360.0, 3) for sp in phi1_folds] == [15.054, 15.007]
+    q_folds = [sp for sp in doc["special_points"] if sp["kind"] == "fold" and sp["parameter"] == "twisting_moment"]
+    assert len(q_folds) == 1
+    k = q_folds[0]["index"]
+    Q = [p["twisting_moment"] for p in doc["points"]]
+    assert Q[k] == max(Q) and Q[k] == pytest.approx(29.660e3, rel=1e-4)
+    assert doc["points"][k]["phi1_deg"] / 360.0 == pytest.approx(15.021, abs=1e-3)
+    regular = [(i, p["stability_index"]) for i, p in enumerate(doc["points"]) if p["special"] is None]
+    assert {s for i, s in regular if i < k} == {0} and {s for i, s in regular if i > k} == {1}
+    critical = doc["critical_point"]
+    assert (critical["kind"], critical["parameter"], critical["index"], critical["resolved"]) == \
+        ("fold", "twisting_moment", k, True)
+    assert doc["critical_twisting_moment"] == pytest.approx(29.660e3, rel=1e-4)

@@ -102,14 +102,14 @@ def phi1_of(solution: RodSolution) -> float:
 
 
 def stability_function():
-    """The verdict of ``heavyrod.stability`` when that module is installed (:func:`~heavyrod.stability.
-    assess_refined`: an unresolved verdict is recomputed at 480 and 960 edges, as ``--stability`` does),
-    else None."""
+    """The verdict of ``heavyrod.stability`` when that module is installed (:class:`~heavyrod.stability.
+    assess.BranchAssessment`: an unresolved verdict is recomputed at 480 and 960 edges, as ``--stability``
+    does, except at a located fold of the held load), else None."""
     try:
-        from ..stability import assess_refined
+        from ..stability.assess import BranchAssessment
     except ImportError:
         return None
-    return assess_refined
+    return BranchAssessment()
 
 
 def _controlled(solution: RodSolution, control: str | None, solve) -> RodSolution:

@@ -536,10 +536,13 @@ class _Engine:
                              iterations=result.iterations, special=special)
         return _Point(result, public)
 
-    def assess(self, point: _Point) -> _Point:
+    def assess(self, point: _Point, singular: bool = False) -> _Point:
+        """The point with its verdict; ``singular`` at a located fold of lam, where the stability function's
+        ``at_fold`` (when it has one) is used: the verdict is undecided there by nature (a zero eigenvalue)."""
         if self.stability is None:
             return point
-        verdict = self.stability(point.public.solution)
+        verdict_of = getattr(self.stability, "at_fold", self.stability) if singular else self.stability
+        verdict = verdict_of(point.public.solution)
         return _Point(point.result, dataclasses.replace(point.public, stability=verdict))
 
     # -- the loop -----------------------------------------------------------------------------------
@@ -712,7 +715,8 @@ class _Engine:
 
     def insert(self, point: _Point, kind: str, name: str, solves_before: int, anchor: _Point):
         """Insert a located point at its place along the branch (by arclength)."""
-        point = self.assess(point) if point.public.stability is None else point
+        if point.public.stability is None:
+            point = self.assess(point, singular=kind == "fold" and name == self.parameter)
         arclength = anchor.public.arclength + self.norm(point.z - anchor.z)
         public = dataclasses.replace(point.public, arclength=arclength, special=kind)
         position = next(i for i, p in enumerate(self.points) if p.public.arclength > arclength) \
@@ -751,7 +755,8 @@ def follow(family: Callable[[float], object], start, lam0: float, target: float,
     start : a converged numerical solution of ``family(lam0)``.
     parameter : the name of lam in the output (e.g. "phi1").
     functionals : name -> g(solution), scalars whose extrema are located as folds (e.g. Tw, phi1).
-    stability : solution -> Stability (``index`` the number of unstable directions), or None.
+    stability : solution -> Stability (``index`` the number of unstable directions), or None; its
+        ``at_fold`` method, when it has one, gives the verdict at a located fold of lam instead.
 
     Returns the :class:`Branch`; it is followed past folds of lam (the branch may turn back) until it
     reaches ``target``, ``options.max_points`` or fails at ``options.min_step``.

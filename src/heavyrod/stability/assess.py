@@ -22,8 +22,8 @@ from ..solution import RodSolution
 from .discrete import DiscreteRod, layer_mesh
 from .liftoff import LiftOff, liftoff_test
 
-__all__ = ["Stability", "Resolution", "assess", "assess_refined", "unresolved_note", "stability_document",
-           "discrete_rod", "DEFAULT_EDGES", "MAX_REFINED_EDGES"]
+__all__ = ["Stability", "Resolution", "assess", "assess_refined", "BranchAssessment", "unresolved_note",
+           "stability_document", "discrete_rod", "DEFAULT_EDGES", "MAX_REFINED_EDGES"]
 
 DEFAULT_EDGES = 240          # edges of the fine discretisation (the coarse one has half)
 MAX_REFINED_EDGES = 960      # the CLI refines an unresolved verdict up to this many edges (assess_refined)
@@ -295,6 +295,22 @@ def assess_refined(solution: RodSolution, n_edges: int = DEFAULT_EDGES, max_edge
         st = assess(solution, 2 * st.n_edges, control)
         seconds += st.seconds
     return dataclasses.replace(st, seconds=seconds)
+
+
+@dataclass(frozen=True)
+class BranchAssessment:
+    """The verdict function of a followed branch: :func:`assess_refined` at every point, and :func:`assess`
+    alone at a located fold of the held load (``at_fold``), where the smallest eigenvalue passes through
+    0 and no number of edges resolves the verdict (the continuation engine calls ``at_fold`` there)."""
+
+    n_edges: int = DEFAULT_EDGES
+    max_edges: int | None = MAX_REFINED_EDGES
+
+    def __call__(self, solution: RodSolution) -> Stability:
+        return assess_refined(solution, self.n_edges, self.max_edges)
+
+    def at_fold(self, solution: RodSolution) -> Stability:
+        return assess(solution, self.n_edges)
 
 
 def unresolved_note(st: Stability) -> str:
