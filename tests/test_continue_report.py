@@ -73,6 +73,10 @@ def test_a_critical_point_on_unresolved_verdicts_says_so():
     assert (c["kind"], c["index"], c["resolved"]) == ("fold", 3, True)
     doc = with_resolved(_doc([True] * 5, [("fold", "phi1", 3)]), [True, None, False, False, True], special=[3])
     assert critical_point(doc)["unresolved_points"] == [2]
+    # a fold of another scalar (Tw under rotation control) is a regular point for the verdict: it counts
+    doc = with_resolved(_doc([True] * 5, [("fold", "total_twist", 2), ("fold", "phi1", 3)]),
+                        [True, True, False, False, True], special=[2, 3])
+    assert critical_point(doc)["unresolved_points"] == [2]
 
 
 def test_layer_mesh_unchanged_without_curvature_and_graded_along_it():

@@ -73,6 +73,8 @@ def _options(step, max_points, tol, max_nodes):
 
 
 def _summary(doc: dict) -> str:
+    from .continue_report import unresolved_verdicts
+
     state = "completed" if doc["completed"] else f"stopped ({doc['stop_reason']})"
     lines = [f"heavyrod continue --param {doc['param']}: {state}, {doc['n_points']} points, "
              f"{doc['corrector_solves']} corrector solves in {doc['seconds']:.3g} s",
@@ -87,7 +89,7 @@ def _summary(doc: dict) -> str:
     lines.append(f"  stability: {doc['stability']}" if first is None else
                  f"  first unstable point {first['index']}: {doc['param']} = {first['value']:.8g}"
                  + ("" if first["stability_resolved"] is not False else " (verdict NOT resolved)"))
-    unresolved = doc.get("unresolved_points") or []
+    unresolved = unresolved_verdicts(doc) if doc["points"] else []
     if unresolved:
         lines.append(f"  WARNING: {len(unresolved)} of {doc['n_points']} stability verdicts NOT resolved even after "
                      f"refinement (points {_ranges(unresolved)}); they may be discretisation artefacts")

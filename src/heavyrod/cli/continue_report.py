@@ -19,8 +19,8 @@ from ..solution import sample_grid
 if TYPE_CHECKING:
     from ..stability import Stability
 
-__all__ = ["branch_document", "critical_point", "branch_csv", "save_branch_plot", "shape_views",
-           "save_shape_plot", "POINT_KEYS"]
+__all__ = ["branch_document", "critical_point", "unresolved_verdicts", "branch_csv", "save_branch_plot",
+           "shape_views", "save_shape_plot", "POINT_KEYS"]
 
 POINT_KEYS = ("value", "phi1_deg", "total_twist", "twisting_moment", "min_tension", "max_bending_moment",
               "stable", "stability_index", "min_eigenvalue", "stability_resolved", "stability_edges", "special",
@@ -116,8 +116,8 @@ def critical_point(doc: dict) -> dict | None:
     Returns None when neither exists, else ``kind`` ("fold", "branch_point" or "first_unstable_point"),
     ``parameter`` (of a special point), ``index`` into the points, ``value``, ``phi1_deg``,
     ``total_twist``, ``twisting_moment``; ``resolved``: every verdict it rests on -- those of the points
-    up to it, located folds excepted (the smallest eigenvalue or the lift-off determinant passes
-    through 0 at a fold, so its own verdict is undecided by nature) -- is resolved; ``unresolved_points``
+    up to it, located folds of the held load excepted (:func:`unresolved_verdicts`) -- is resolved;
+    ``unresolved_points``
     the indices of those that are not (an instability may hide there: the critical value is then not
     reliable, and ``note`` says so).
     """
@@ -140,8 +140,7 @@ def critical_point(doc: dict) -> dict | None:
         return None
     index, kind, parameter = min(candidates)
     pt = doc["points"][index]
-    unresolved = [i for i, p in enumerate(doc["points"][:index + 1])
-                  if p.get("stability_resolved") is False and p.get("special") != "fold"]
+    unresolved = [i for i in unresolved_verdicts(doc) if i <= index]
     out = {"kind": kind, "parameter": parameter, "index": index, "value": pt["value"], "phi1_deg": pt["phi1_deg"],
            "total_twist": pt["total_twist"], "twisting_moment": pt["twisting_moment"],
            "resolved": not unresolved, "unresolved_points": unresolved}
@@ -151,6 +150,15 @@ def critical_point(doc: dict) -> dict | None:
                        f"earlier or later than reported; assess those points with "
                        f"heavyrod.stability.assess(solution, n_edges=...) at more edges")
     return out
+
+
+def unresolved_verdicts(doc: dict) -> list[int]:
+    """The points whose verdict is not resolved, but for the located folds of the held load
+    (``fold_parameter``): a zero eigenvalue or lift-off determinant there leaves the verdict undecided by
+    nature, and the exchange of stability there is the theorem's, not the verdict's."""
+    folds = {sp["index"] for sp in doc["special_points"]
+             if sp["kind"] == "fold" and sp["parameter"] == doc.get("fold_parameter")}
+    return [i for i, p in enumerate(doc["points"]) if p.get("stability_resolved") is False and i not in folds]
 
 
 def _max_edges(doc: dict, indices) -> int:
