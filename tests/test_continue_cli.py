@@ -160,6 +160,40 @@ def test_lay_critical_values_at_the_first_unstable_point(tmp_path, monkeypatch):
     assert len(bps) == 1 and abs(bps[0]["phi1_deg"] - 100.0) < 0.05
 
 
+def test_lay_critical_point_on_an_unresolved_verdict_says_so(tmp_path, monkeypatch):
+    """A stand-in verdict unresolved from 60 deg on and unstable beyond 100 deg: the critical point is
+    the first unstable point, flagged (resolved false, the unresolved points, a note), and the summary
+    warns twice (the unresolved verdicts, and the critical point resting on them)."""
+    from dataclasses import dataclass
+
+    import heavyrod.numeric.branches as branches
+    from heavyrod.numeric.branches import phi1_of
+
+    @dataclass(frozen=True)
+    class Verdict:
+        stable: bool
+        index: int
+        min_eigenvalue: float
+        resolved: bool
+        method: str = "stand-in"
+
+    def assess(sol):
+        deg = math.degrees(phi1_of(sol))
+        return Verdict(deg <= 100.0, int(deg > 100.0), 1.0 if deg <= 100.0 else -1.0, resolved=deg <= 60.0)
+
+    monkeypatch.setattr(branches, "stability_function", lambda: assess)
+    js = tmp_path / "b.json"
+    res = run(str(LAY), "--param", "vessel.clamp_rotation", "--to", "180 deg", "--step", "0.3", "--json", str(js))
+    assert res.exit_code == 0, res.output
+    doc = json.loads(js.read_text())
+    late = [i for i, p in enumerate(doc["points"]) if p["phi1_deg"] > 60.0]
+    assert doc["unresolved_points"] == late and doc["first_instability"]["stability_resolved"] is False
+    critical = doc["critical_point"]
+    assert critical["resolved"] is False and critical["unresolved_points"] == [i for i in late if i <= critical["index"]]
+    assert "earlier or later" in critical["note"]
+    assert "NOT resolved even after refinement" in res.output and "WARNING: the critical point rests on" in res.output
+
+
 def test_touchdown_case_against_a_direct_lay_solve(tmp_path):
     """The touchdown model (free lift-off, unknown suspended length) continued in the clamp rotation:
     the end point agrees with `heavyrod lay` of the case at that rotation."""
