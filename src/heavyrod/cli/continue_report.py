@@ -145,10 +145,11 @@ def critical_point(doc: dict) -> dict | None:
            "total_twist": pt["total_twist"], "twisting_moment": pt["twisting_moment"],
            "resolved": not unresolved, "unresolved_points": unresolved}
     if unresolved:
-        out["note"] = (f"rests on unresolved stability verdicts (points {', '.join(map(str, unresolved))}: not "
-                       f"resolved even at {_max_edges(doc, unresolved)} edges): the branch may lose stability "
-                       f"earlier or later than reported; assess those points with "
-                       f"heavyrod.stability.assess(solution, n_edges=...) at more edges")
+        edges = max((doc["points"][i].get("stability_edges") or [0, 0])[1] for i in unresolved)
+        out["note"] = (f"rests on unresolved stability verdicts (points {', '.join(map(str, unresolved))}"
+                       + (f": not resolved even at {edges} edges" if edges else "")
+                       + "): the branch may lose stability earlier or later than reported; assess those points "
+                         "with heavyrod.stability.assess(solution, n_edges=...) at more edges")
     return out
 
 
@@ -159,10 +160,6 @@ def unresolved_verdicts(doc: dict) -> list[int]:
     folds = {sp["index"] for sp in doc["special_points"]
              if sp["kind"] == "fold" and sp["parameter"] == doc.get("fold_parameter")}
     return [i for i, p in enumerate(doc["points"]) if p.get("stability_resolved") is False and i not in folds]
-
-
-def _max_edges(doc: dict, indices) -> int:
-    return max((doc["points"][i].get("stability_edges") or [0, 0])[1] for i in indices)
 
 
 def branch_csv(doc: dict) -> str:
