@@ -190,11 +190,13 @@ def _segments(x, y, stable):
     return runs
 
 
-def _draw(ax, x, y, stable, special, labels: bool):
+def _draw(ax, x, y, stable, special, labels: bool, unresolved=()):
     for xs, ys, verdict in _segments(x, y, stable):
         style = {True: dict(color="C0", ls="-"), False: dict(color="C3", ls="--"),
                  None: dict(color="0.4", ls="-")}[verdict]
         ax.plot(xs, ys, marker=".", ms=3, **style)
+    if len(unresolved):
+        ax.plot(x[list(unresolved)], y[list(unresolved)], "s", ms=5, mfc="none", color="C1", ls="")
     for n, sp in enumerate(special):
         i = sp["index"]
         ax.plot(x[i], y[i], "o" if sp["kind"] == "fold" else "x", ms=8, mfc="none", color="k")
@@ -205,7 +207,8 @@ def _draw(ax, x, y, stable, special, labels: bool):
 
 def save_branch_plot(doc: dict, path: str) -> None:
     """The bifurcation diagram: Tw against phi1 (and, for another parameter, the reported scalar against
-    it), stable parts solid, unstable dashed, not assessed grey; folds (o) and branch points (x)."""
+    it), stable parts solid, unstable dashed, not assessed grey; folds (o) and branch points (x); points
+    whose verdict is not resolved (:func:`unresolved_verdicts`) in open squares."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -220,12 +223,13 @@ def save_branch_plot(doc: dict, path: str) -> None:
         x = np.array([np.nan if p[xk] is None else p[xk] for p in pts], float)
         y = np.array([np.nan if p[yk] is None else p[yk] for p in pts], float)
         stable = [p["stable"] for p in pts]
-        _draw(ax, x, y, stable, doc["special_points"], labels=True)
+        unresolved = unresolved_verdicts(doc)
+        _draw(ax, x, y, stable, doc["special_points"], labels=True, unresolved=unresolved)
         if doc["special_points"]:     # a zoom on the special points, where the branch turns
             idx = [sp["index"] for sp in doc["special_points"]]
             half = [max(2.0 * np.ptp(v[idx]), 0.02 * (np.nanmax(v) - np.nanmin(v)), 1e-12) for v in (x, y)]
             inset = ax.inset_axes([0.55, 0.08, 0.42, 0.42])
-            _draw(inset, x, y, stable, doc["special_points"], labels=False)
+            _draw(inset, x, y, stable, doc["special_points"], labels=False, unresolved=unresolved)
             inset.set_xlim(np.mean(x[idx]) - half[0], np.mean(x[idx]) + half[0])
             inset.set_ylim(np.mean(y[idx]) - half[1], np.mean(y[idx]) + half[1])
             inset.tick_params(labelsize=7)
@@ -235,6 +239,7 @@ def save_branch_plot(doc: dict, path: str) -> None:
         ax.grid(alpha=0.3)
     handles = [plt.Line2D([], [], color="C0", label="stable"), plt.Line2D([], [], color="C3", ls="--", label="unstable"),
                plt.Line2D([], [], color="0.4", label="stability not assessed"),
+               plt.Line2D([], [], marker="s", mfc="none", color="C1", ls="", label="verdict not resolved"),
                plt.Line2D([], [], marker="o", mfc="none", color="k", ls="", label="fold"),
                plt.Line2D([], [], marker="x", color="k", ls="", label="branch point")]
     axes[0][0].legend(handles=handles, fontsize=8, loc="best")
