@@ -50,6 +50,11 @@ def test_outputs_and_exit_0_at_the_target(tmp_path):
     if "not assessed" in str(doc["stability"]):
         assert all(p["stable"] is None and p["stability_index"] is None for p in doc["points"])
         assert doc["first_instability"] is None
+    else:   # each verdict says whether it is resolved and at how many edges (refined only when it is not)
+        assert doc["unresolved_points"] == [i for i, p in enumerate(doc["points"]) if not p["stability_resolved"]]
+        assert all(p["stability_edges"] in ([120, 240], [240, 480], [480, 960]) for p in doc["points"])
+        assert rows[0]["stability_edges"] == str(doc["points"][0]["stability_edges"][1])
+        assert doc["fold_parameter"] == "phi1"
 
 
 def test_exit_0_at_max_points_without_reaching(tmp_path):
@@ -153,6 +158,40 @@ def test_lay_critical_values_at_the_first_unstable_point(tmp_path, monkeypatch):
     # the index change is not at a fold: a branch point, located by bisection near 100 deg
     bps = [sp for sp in doc["special_points"] if sp["kind"] == "branch_point"]
     assert len(bps) == 1 and abs(bps[0]["phi1_deg"] - 100.0) < 0.05
+
+
+def test_lay_critical_point_on_an_unresolved_verdict_says_so(tmp_path, monkeypatch):
+    """A stand-in verdict unresolved from 60 deg on and unstable beyond 100 deg: the critical point is
+    the first unstable point, flagged (resolved false, the unresolved points, a note), and the summary
+    warns twice (the unresolved verdicts, and the critical point resting on them)."""
+    from dataclasses import dataclass
+
+    import heavyrod.numeric.branches as branches
+    from heavyrod.numeric.branches import phi1_of
+
+    @dataclass(frozen=True)
+    class Verdict:
+        stable: bool
+        index: int
+        min_eigenvalue: float
+        resolved: bool
+        method: str = "stand-in"
+
+    def assess(sol):
+        deg = math.degrees(phi1_of(sol))
+        return Verdict(deg <= 100.0, int(deg > 100.0), 1.0 if deg <= 100.0 else -1.0, resolved=deg <= 60.0)
+
+    monkeypatch.setattr(branches, "stability_function", lambda: assess)
+    js = tmp_path / "b.json"
+    res = run(str(LAY), "--param", "vessel.clamp_rotation", "--to", "180 deg", "--step", "0.3", "--json", str(js))
+    assert res.exit_code == 0, res.output
+    doc = json.loads(js.read_text())
+    late = [i for i, p in enumerate(doc["points"]) if p["phi1_deg"] > 60.0]
+    assert doc["unresolved_points"] == late and doc["first_instability"]["stability_resolved"] is False
+    critical = doc["critical_point"]
+    assert critical["resolved"] is False and critical["unresolved_points"] == [i for i in late if i <= critical["index"]]
+    assert "earlier or later" in critical["note"]
+    assert "NOT resolved even after refinement" in res.output and "WARNING: the critical point rests on" in res.output
 
 
 def test_touchdown_case_against_a_direct_lay_solve(tmp_path):

@@ -19,17 +19,24 @@ from ..solution import sample_grid
 if TYPE_CHECKING:
     from ..stability import Stability
 
-__all__ = ["branch_document", "critical_point", "branch_csv", "save_branch_plot", "shape_views",
-           "save_shape_plot", "POINT_KEYS"]
+__all__ = ["branch_document", "critical_point", "unresolved_verdicts", "branch_csv", "save_branch_plot",
+           "shape_views", "save_shape_plot", "POINT_KEYS"]
 
 POINT_KEYS = ("value", "phi1_deg", "total_twist", "twisting_moment", "min_tension", "max_bending_moment",
-              "stable", "stability_index", "min_eigenvalue", "stability_resolved", "special", "arclength",
-              "check_residual")
+              "stable", "stability_index", "min_eigenvalue", "stability_resolved", "stability_edges", "special",
+              "arclength", "check_residual")
 
 
 def _finite(x) -> float | None:
     x = float(x)
     return x if math.isfinite(x) else None
+
+
+def _edges(verdict) -> list[int] | None:
+    """[N/2, N]: the edges of the two discretisations of a verdict (N up to 960 after refinement)."""
+    if verdict is None or not hasattr(verdict, "coarse"):
+        return None
+    return [int(verdict.coarse.n_edges), int(verdict.fine.n_edges)]
 
 
 def _point(point, to_user, scales_of) -> dict:
@@ -47,6 +54,7 @@ def _point(point, to_user, scales_of) -> dict:
             "stability_index": None if verdict is None else int(verdict.index),
             "min_eigenvalue": None if verdict is None else _finite(verdict.min_eigenvalue),
             "stability_resolved": None if verdict is None else getattr(verdict, "resolved", None),
+            "stability_edges": _edges(verdict),
             "special": point.special, "arclength": _finite(point.arclength), "check_residual": _finite(point.check)}
 
 
@@ -76,15 +84,17 @@ def branch_document(branch: Branch, *, param: str, to_user, stability_available:
            "points": points, "special_points": special,
            "first_instability": None if first is None else {
                "index": first, "value": points[first]["value"], "phi1_deg": points[first]["phi1_deg"],
-               "total_twist": points[first]["total_twist"], "twisting_moment": points[first]["twisting_moment"]},
+               "total_twist": points[first]["total_twist"], "twisting_moment": points[first]["twisting_moment"],
+               "stability_resolved": points[first]["stability_resolved"]},
+           "unresolved_points": [i for i, p in enumerate(points) if p["stability_resolved"] is False],
            "stability": method if stability_available else
            "not assessed (heavyrod.stability is not installed): stable and stability_index are null",
            "n_points": len(points), "corrector_solves": branch.solves, "newton_iterations": branch.iterations,
            "rejected_steps": branch.rejected, "seconds": branch.seconds,
            "units": "dimensionless (Eqs. 6-9)" if scales_of is None else "SI: N, N m (phi1 in deg, Tw in turns)"}
-    # the fold of the held load: phi1 on a branch under rotation control, Tw under torque control
-    rotation = bool(branch.points) and cast(Any, branch.points[0].solution).problem.rotation_specified
-    doc["fold_parameter"] = "phi1" if rotation else "total_twist"
+    # the fold of the held load -- the continuation parameter's: phi1 under rotation control, Tw (Q for
+    # a touchdown lay) under torque control, or another load followed with the twist held
+    doc["fold_parameter"] = branch.parameter
     if scales_of is not None:   # a lay case: the loss of stability in SI
         critical = critical_point(doc)
         doc["critical_point"] = critical
@@ -98,13 +108,18 @@ def critical_point(doc: dict) -> dict | None:
 
     * the first unstable point, or the located branch point or fold at that change of verdict (to the
       location tolerance in arclength; else to within one step);
-    * the first fold of the load that is held: of phi1 under rotation control, of Tw under torque
-      control (``doc["fold_parameter"]``).  There the index changes by one (Maddocks 1987), so a branch
-      stable up to it is unstable past it, and beyond it there is no equilibrium nearby: the rod jumps.
+    * the first fold of the load that is held, the continuation parameter (``doc["fold_parameter"]``:
+      phi1 under rotation control, Tw -- Q for a touchdown lay -- under torque control).  There the
+      index changes by one (Maddocks 1987), so a branch stable up to it is unstable past it, and beyond
+      it there is no equilibrium nearby: the rod jumps.
 
     Returns None when neither exists, else ``kind`` ("fold", "branch_point" or "first_unstable_point"),
     ``parameter`` (of a special point), ``index`` into the points, ``value``, ``phi1_deg``,
-    ``total_twist``, ``twisting_moment``.
+    ``total_twist``, ``twisting_moment``; ``resolved``: every verdict it rests on -- those of the points
+    up to it, located folds of the held load excepted (:func:`unresolved_verdicts`) -- is resolved;
+    ``unresolved_points``
+    the indices of those that are not (an instability may hide there: the critical value is then not
+    reliable, and ``note`` says so).
     """
     candidates = []
     first = doc["first_instability"]
@@ -125,8 +140,26 @@ def critical_point(doc: dict) -> dict | None:
         return None
     index, kind, parameter = min(candidates)
     pt = doc["points"][index]
-    return {"kind": kind, "parameter": parameter, "index": index, "value": pt["value"], "phi1_deg": pt["phi1_deg"],
-            "total_twist": pt["total_twist"], "twisting_moment": pt["twisting_moment"]}
+    unresolved = [i for i in unresolved_verdicts(doc) if i <= index]
+    out = {"kind": kind, "parameter": parameter, "index": index, "value": pt["value"], "phi1_deg": pt["phi1_deg"],
+           "total_twist": pt["total_twist"], "twisting_moment": pt["twisting_moment"],
+           "resolved": not unresolved, "unresolved_points": unresolved}
+    if unresolved:
+        edges = max((doc["points"][i].get("stability_edges") or [0, 0])[1] for i in unresolved)
+        out["note"] = (f"rests on unresolved stability verdicts (points {', '.join(map(str, unresolved))}"
+                       + (f": not resolved even at {edges} edges" if edges else "")
+                       + "): the branch may lose stability earlier or later than reported; assess those points "
+                         "with heavyrod.stability.assess(solution, n_edges=...) at more edges")
+    return out
+
+
+def unresolved_verdicts(doc: dict) -> list[int]:
+    """The points whose verdict is not resolved, but for the located folds of the held load
+    (``fold_parameter``): a zero eigenvalue or lift-off determinant there leaves the verdict undecided by
+    nature, and the exchange of stability there is the theorem's, not the verdict's."""
+    folds = {sp["index"] for sp in doc["special_points"]
+             if sp["kind"] == "fold" and sp["parameter"] == doc.get("fold_parameter")}
+    return [i for i, p in enumerate(doc["points"]) if p.get("stability_resolved") is False and i not in folds]
 
 
 def branch_csv(doc: dict) -> str:
@@ -135,8 +168,15 @@ def branch_csv(doc: dict) -> str:
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(("index",) + POINT_KEYS)
     for i, p in enumerate(doc["points"]):
-        writer.writerow([i] + ["" if p[k] is None else p[k] for k in POINT_KEYS])
+        writer.writerow([i] + [_cell(k, p[k]) for k in POINT_KEYS])
     return out.getvalue()
+
+
+def _cell(key: str, value):
+    """A CSV cell: empty for null, the finer discretisation's edges N for ``stability_edges``."""
+    if value is None:
+        return ""
+    return value[1] if key == "stability_edges" else value
 
 
 def _segments(x, y, stable):
@@ -150,11 +190,13 @@ def _segments(x, y, stable):
     return runs
 
 
-def _draw(ax, x, y, stable, special, labels: bool):
+def _draw(ax, x, y, stable, special, labels: bool, unresolved=()):
     for xs, ys, verdict in _segments(x, y, stable):
         style = {True: dict(color="C0", ls="-"), False: dict(color="C3", ls="--"),
                  None: dict(color="0.4", ls="-")}[verdict]
         ax.plot(xs, ys, marker=".", ms=3, **style)
+    if len(unresolved):
+        ax.plot(x[list(unresolved)], y[list(unresolved)], "s", ms=5, mfc="none", color="C1", ls="")
     for n, sp in enumerate(special):
         i = sp["index"]
         ax.plot(x[i], y[i], "o" if sp["kind"] == "fold" else "x", ms=8, mfc="none", color="k")
@@ -165,7 +207,8 @@ def _draw(ax, x, y, stable, special, labels: bool):
 
 def save_branch_plot(doc: dict, path: str) -> None:
     """The bifurcation diagram: Tw against phi1 (and, for another parameter, the reported scalar against
-    it), stable parts solid, unstable dashed, not assessed grey; folds (o) and branch points (x)."""
+    it), stable parts solid, unstable dashed, not assessed grey; folds (o) and branch points (x); points
+    whose verdict is not resolved (:func:`unresolved_verdicts`) in open squares."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -180,12 +223,13 @@ def save_branch_plot(doc: dict, path: str) -> None:
         x = np.array([np.nan if p[xk] is None else p[xk] for p in pts], float)
         y = np.array([np.nan if p[yk] is None else p[yk] for p in pts], float)
         stable = [p["stable"] for p in pts]
-        _draw(ax, x, y, stable, doc["special_points"], labels=True)
+        unresolved = unresolved_verdicts(doc)
+        _draw(ax, x, y, stable, doc["special_points"], labels=True, unresolved=unresolved)
         if doc["special_points"]:     # a zoom on the special points, where the branch turns
             idx = [sp["index"] for sp in doc["special_points"]]
             half = [max(2.0 * np.ptp(v[idx]), 0.02 * (np.nanmax(v) - np.nanmin(v)), 1e-12) for v in (x, y)]
             inset = ax.inset_axes([0.55, 0.08, 0.42, 0.42])
-            _draw(inset, x, y, stable, doc["special_points"], labels=False)
+            _draw(inset, x, y, stable, doc["special_points"], labels=False, unresolved=unresolved)
             inset.set_xlim(np.mean(x[idx]) - half[0], np.mean(x[idx]) + half[0])
             inset.set_ylim(np.mean(y[idx]) - half[1], np.mean(y[idx]) + half[1])
             inset.tick_params(labelsize=7)
@@ -195,6 +239,7 @@ def save_branch_plot(doc: dict, path: str) -> None:
         ax.grid(alpha=0.3)
     handles = [plt.Line2D([], [], color="C0", label="stable"), plt.Line2D([], [], color="C3", ls="--", label="unstable"),
                plt.Line2D([], [], color="0.4", label="stability not assessed"),
+               plt.Line2D([], [], marker="s", mfc="none", color="C1", ls="", label="verdict not resolved"),
                plt.Line2D([], [], marker="o", mfc="none", color="k", ls="", label="fold"),
                plt.Line2D([], [], marker="x", color="k", ls="", label="branch point")]
     axes[0][0].legend(handles=handles, fontsize=8, loc="best")

@@ -536,10 +536,13 @@ class _Engine:
                              iterations=result.iterations, special=special)
         return _Point(result, public)
 
-    def assess(self, point: _Point) -> _Point:
+    def assess(self, point: _Point, singular: bool = False) -> _Point:
+        """The point with its verdict; ``singular`` at a located fold of lam, where the stability function's
+        ``at_fold`` (when it has one) is used: the verdict is undecided there by nature (a zero eigenvalue)."""
         if self.stability is None:
             return point
-        verdict = self.stability(point.public.solution)
+        verdict_of = getattr(self.stability, "at_fold", self.stability) if singular else self.stability
+        verdict = verdict_of(point.public.solution)
         return _Point(point.result, dataclasses.replace(point.public, stability=verdict))
 
     # -- the loop -----------------------------------------------------------------------------------
@@ -566,8 +569,7 @@ class _Engine:
             normal = self.weights(base.z.size) * tau.z
             new = self.correct(base, lambda x, _b=base, _t=tau, _d=ds: _b.state(x) + _d * _t.state(x),
                                base.result.p + ds * tau.p, normal, base.z, ds)
-            # a corrector that lands farther from the prediction than the step has jumped (branches)
-            if new is None or self.norm(new.z - base.z - ds * tau.z) > (10.0 if tau.approximate else 1.0) * ds:
+            if new is None or self._jumped(new, base, tau, ds):
                 self.rejected += 1
                 ds *= 0.5
                 if ds < opts.min_step:
@@ -586,7 +588,8 @@ class _Engine:
 
     def milestone(self, base: _Point, tau: _Direction) -> _Point | None:
         """The point at lam = target when a natural-parameter step from ``base`` along ``tau`` reaches it
-        within the maximum step; else None (also when the step fails)."""
+        within the maximum step; else None (also when the step fails, or when it lands farther from its
+        prediction than the step is long: across a fold of lam, on another branch)."""
         lam, dlam = base.public.lam, tau.p[-1]
         gap = self.target - lam
         if dlam == 0.0 or gap / dlam <= 0.0 or gap / dlam > self.options.max_step:
@@ -594,8 +597,16 @@ class _Engine:
         t = gap / dlam
         normal = np.zeros(base.z.size)
         normal[-1] = 1.0
-        return self.correct(base, lambda x, _b=base, _t=tau: _b.state(x) + t * _t.state(x),
-                            base.result.p + t * tau.p, normal, base.z, gap)
+        new = self.correct(base, lambda x, _b=base, _t=tau: _b.state(x) + t * _t.state(x),
+                           base.result.p + t * tau.p, normal, base.z, gap)
+        if new is not None and self._jumped(new, base, tau, t):
+            self.rejected += 1
+            return None
+        return new
+
+    def _jumped(self, new: _Point, base: _Point, tau: _Direction, ds: float) -> bool:
+        """A corrector that lands farther from the prediction than the step has jumped (branches)."""
+        return self.norm(new.z - base.z - ds * tau.z) > (10.0 if tau.approximate else 1.0) * ds
 
     # -- events -------------------------------------------------------------------------------------
     def events(self):
@@ -704,7 +715,8 @@ class _Engine:
 
     def insert(self, point: _Point, kind: str, name: str, solves_before: int, anchor: _Point):
         """Insert a located point at its place along the branch (by arclength)."""
-        point = self.assess(point) if point.public.stability is None else point
+        if point.public.stability is None:
+            point = self.assess(point, singular=kind == "fold" and name == self.parameter)
         arclength = anchor.public.arclength + self.norm(point.z - anchor.z)
         public = dataclasses.replace(point.public, arclength=arclength, special=kind)
         position = next(i for i, p in enumerate(self.points) if p.public.arclength > arclength) \
@@ -743,7 +755,8 @@ def follow(family: Callable[[float], object], start, lam0: float, target: float,
     start : a converged numerical solution of ``family(lam0)``.
     parameter : the name of lam in the output (e.g. "phi1").
     functionals : name -> g(solution), scalars whose extrema are located as folds (e.g. Tw, phi1).
-    stability : solution -> Stability (``index`` the number of unstable directions), or None.
+    stability : solution -> Stability (``index`` the number of unstable directions), or None; its
+        ``at_fold`` method, when it has one, gives the verdict at a located fold of lam instead.
 
     Returns the :class:`Branch`; it is followed past folds of lam (the branch may turn back) until it
     reaches ``target``, ``options.max_points`` or fails at ``options.min_step``.
