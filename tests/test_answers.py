@@ -156,17 +156,24 @@ def _run(args, tmp_path):
     return CliRunner().invoke(app, [str(a) for a in args], catch_exceptions=False)
 
 
-def test_failed_lay_writes_nulls_and_the_table_shows_no_numbers(tmp_path):
-    """A layback of 10 m for the 12-inch pipe in 1500 m: no answer (exit 3).  Every result is null, the
-    profile is empty, and the table shows n/a where it used to show a suspended length shorter than
-    the depth and a top wall tension of 2.9e10 N."""
+def _short_layback_case(tmp_path, analysis: str = ""):
     case = tmp_path / "case.toml"
-    case.write_text(TOUCHDOWN_12IN.read_text().replace('# top_tension = "1240 kN"', 'layback = "10 m"'))
+    case.write_text(TOUCHDOWN_12IN.read_text().replace('# top_tension = "1240 kN"', 'layback = "10 m"')
+                    + analysis)
+    return case
+
+
+def test_failed_lay_writes_nulls_and_the_table_shows_no_numbers(tmp_path):
+    """A layback of 10 m for the 12-inch pipe in 1500 m on a mesh of at most 5 nodes: no answer (exit 3).
+    Every result is null, the profile is empty, and the table shows n/a where a failed solve once
+    showed a suspended length shorter than the depth and a top wall tension of 2.9e10 N."""
+    case = _short_layback_case(tmp_path, "\n[analysis]\nmax_nodes = 5\n")
     out, csv, plot = tmp_path / "s.json", tmp_path / "p.csv", tmp_path / "p.png"
     result = _run(["lay", case, "--json", out, "--csv", csv, "--plot", plot], tmp_path)
     assert result.exit_code == 3, result.output
     doc = json.loads(out.read_text())
     assert doc["converged"] is False and doc["approximate"] is False and doc["status"] != "SUCCESS"
+    assert doc["laid_line_compression"] is None
     assert doc["message"] and doc["method_note"]
     for key in RESULT_KEYS:
         assert doc.get(key) is None, key
@@ -177,6 +184,27 @@ def test_failed_lay_writes_nulls_and_the_table_shows_no_numbers(tmp_path):
         row = next(line for line in table.splitlines() if label in line)
         assert "n/a" in row and not re.search(r"\d", row.replace(label, "")), row
     assert "NOT converged" in table
+
+
+def test_short_layback_compresses_the_laid_line_as_the_independent_solver_finds(tmp_path):
+    """The same 10 m layback on the default mesh: an equilibrium with the laid line in compression
+    (H < 0), as the independent planar angle solver finds it; the summary warns and says how the
+    solver got there (the direct solve fails, continuation reaches it)."""
+    from reference_planar import PlanarLay, solve_planar
+
+    out = tmp_path / "s.json"
+    result = _run(["lay", _short_layback_case(tmp_path), "--json", out], tmp_path)
+    assert result.exit_code == 0, result.output
+    doc = json.loads(out.read_text())
+    case = LayCase.from_toml(TOUCHDOWN_12IN)
+    ref = solve_planar(PlanarLay(EI=case.bending_stiffness, w=case.submerged_weight,
+                                 d=case.environment.water_depth, theta1=case.vessel.stern_angle, layback=10.0))
+    assert ref.success and ref.horizontal_tension < 0
+    assert doc["suspended_length"] == pytest.approx(ref.suspended_length, rel=1e-7)
+    assert doc["horizontal_tension"] == pytest.approx(ref.horizontal_tension, rel=1e-5)
+    assert doc["top_tension"] == pytest.approx(ref.top_tension, rel=1e-7)
+    assert doc["laid_line_compression"] is True and "WARNING: the laid line is in axial compression" in result.output
+    assert doc["notes"] and all(isinstance(n, str) for n in doc["notes"])
 
 
 def test_failed_solve_writes_nulls_for_every_result(tmp_path):

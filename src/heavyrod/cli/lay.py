@@ -113,6 +113,15 @@ def _print_summary(result: LayResult, summary: dict) -> None:
 
         console.print(f"WARNING: {hockling_message(summary['max_hockling_index'], summary['hockling_index_position'])}",
                       markup=False)
+    if summary.get("laid_line_compression"):
+        from ..lay.trade import display
+
+        shown = display("horizontal_tension")
+        H = f"{shown.text(summary['horizontal_tension'], digits=4)} {shown.unit}"
+        console.print(f"WARNING: the laid line is in axial compression (horizontal tension {H}): a straight "
+                      "line on the sea floor under compression can buckle (upheaval or lateral), which the "
+                      "touchdown model does not check; a longer layback or a higher tension removes it",
+                      markup=False)
     if summary.get("stability_note"):
         console.print(f"WARNING: stability verdict {summary['stability_note']}", markup=False)
     console.print(f"{result.state}: {summary['message']}", markup=False)

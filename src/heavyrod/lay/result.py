@@ -44,7 +44,7 @@ RESULT_KEYS = ("suspended_length", "layback", "horizontal_tension", *_SHAPE_KEYS
                "vessel_clamp_moment", "max_sagbend_moment", "max_sagbend_moment_position", "max_sagbend_strain",
                *(k for k in CURRENT_UNITS if k != "current_max_speed"),
                "slide_length", "tdp_lateral_angle", "tdp_lateral_moment", "grounded_lateral_moment_max",
-               "stick_point_reaction")
+               "stick_point_reaction", "laid_line_compression")
 
 _TOUCHDOWN_RESULT_KEYS = ("epsilon", "a1", "a2", "a3", "force_scale", "moment_scale")
 _PROFILE_LAYER_POINTS = 60  # extra points graded into each end layer of the profile
@@ -227,6 +227,7 @@ class LayResult:
             "approximate": bool(self.approximate),
             "status": sol.status.name,
             "message": self.message,
+            "notes": list(sol.diagnostics.notes),   # how the solve got there (fallbacks, homotopies)
             "section": case.section.kind,
             "suspended_length": scales.length,
             "layback": setup.layback,

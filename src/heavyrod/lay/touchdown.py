@@ -128,6 +128,9 @@ def _extra(case: LayCase, problem: TouchdownProblem, ref: Scales, sol, scales: S
         # signed: H = -c_x, the effective tension at the TDP along the route (< 0: the line is pushed
         # into the floor, a compressive touchdown), not the magnitude of the horizontal force
         "horizontal_tension": sol.horizontal_tension * ref.force,
+        # a straight laid line under axial compression can buckle on the floor (upheaval or lateral),
+        # which the touchdown model does not check
+        "laid_line_compression": bool(sol.horizontal_tension < 0.0),
         "tdp_position": sol.tdp_position * ref.length,
         "tdp_lateral_offset": sol.tdp_lateral_offset * ref.length,
         "tdp_reaction": float(sol.tdp_reaction[1]) * ref.force,
@@ -177,6 +180,7 @@ def analyse_touchdown(case: LayCase, method: str | None = None, **solver_options
     ``epsilon_reference``.
     """
     method = case.analysis.method if method is None else method
+    solver_options = {**case.analysis.numeric_options, **solver_options}   # [analysis] tol, max_nodes
     problem, ref = touchdown_problem(case)
     if method == "asymptotic" and case.analysis.extensible:
         raise InputError("analysis.method", method, EXTENSIBLE_METHODS)
