@@ -50,20 +50,24 @@ def assert_exchange_rule(branch, load: str) -> int:
     return crossed
 
 
-@pytest.fixture(scope="module")
-def touchdown_branch():
-    """The fixed-floor touchdown branch in phi1 through its fold: followed without verdicts to 62 rad
-    (index 0 there, smallest eigenvalue 0.09), then with a verdict at every point past the fold."""
-    problem = touchdown()
-
+def _rotation_branch_to(problem, phi1: float):
+    """The family of ``problem`` in the clamp rotation, its twist functionals, and the last point of the
+    branch followed without verdicts from phi1 = 0 to ``phi1``."""
     def family(lam):
         return dataclasses.replace(problem, twist=SpecifiedRotation(lam))
 
     functionals = twist_functionals(problem, "phi1")
-    near = follow(family, solve_touchdown(problem), 0.0, 62.0, parameter="phi1", functionals=functionals,
+    near = follow(family, solve_touchdown(problem), 0.0, phi1, parameter="phi1", functionals=functionals,
                   options=ContinuationOptions(step=0.5, max_step=5.0, max_points=40), stability=None)
     assert near.completed
-    last = near.points[-1]
+    return family, functionals, near.points[-1]
+
+
+@pytest.fixture(scope="module")
+def touchdown_branch():
+    """The fixed-floor touchdown branch in phi1 through its fold: followed without verdicts to 62 rad
+    (index 0 there, smallest eigenvalue 0.09), then with a verdict at every point past the fold."""
+    family, functionals, last = _rotation_branch_to(touchdown(), 62.0)
     return follow(family, last.solution, last.lam, 80.0, parameter="phi1", functionals=functionals,
                   options=ContinuationOptions(step=2.0, max_step=5.0, max_points=16),
                   stability=lambda s: assess(s, EDGES))
@@ -208,15 +212,8 @@ def q_branches():
     functional), and the torque-controlled branch through the same state at 58 rad, followed in Q
     (``SpecifiedTorque`` of the reference length: Tw_ref, proportional to Q) up to where it turns back."""
     problem = touchdown()
-
-    def rotation(lam):
-        return dataclasses.replace(problem, twist=SpecifiedRotation(lam))
-
-    functionals = twist_functionals(problem, "phi1")
-    near = follow(rotation, solve_touchdown(problem), 0.0, 58.0, parameter="phi1", functionals=functionals,
-                  options=ContinuationOptions(step=0.5, max_step=5.0, max_points=40), stability=None)
-    assert near.completed
-    start = near.points[-1].solution
+    rotation, functionals, last = _rotation_branch_to(problem, 58.0)
+    start = last.solution
     in_phi1 = follow(rotation, start, 58.0, 66.0, parameter="phi1", functionals=functionals,
                      options=ContinuationOptions(step=0.5, max_step=1.0, max_points=12), stability=None)
     lam0 = start.total_twist / start.suspended_length          # Tw_ref: the span's Tw is Tw_ref ell
