@@ -131,7 +131,7 @@ def _lay_table(doc: dict) -> str:
                  "branch_point": "at a branch point (the stability index changes without a fold)",
                  "first_unstable_point": "at the first unstable point (to within one step)"}[critical["kind"]]
         out.append(f"  loss of stability {where}, point {critical['index']}")
-        if not critical["resolved"]:
+        if not critical["resolved"] or critical.get("approximate"):
             out.append(f"  WARNING: the critical point {critical['note']}")
     elif rot is None:
         out.append(f"  critical values: {doc['stability'] if doc['stability'] else 'n/a'}"

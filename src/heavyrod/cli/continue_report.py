@@ -24,7 +24,7 @@ __all__ = ["branch_document", "critical_point", "unresolved_verdicts", "branch_c
 
 POINT_KEYS = ("value", "phi1_deg", "total_twist", "twisting_moment", "min_tension", "max_bending_moment",
               "stable", "stability_index", "min_eigenvalue", "stability_resolved", "stability_edges", "special",
-              "arclength", "check_residual")
+              "arclength", "check_residual", "stability_energy_test")
 
 
 def _finite(x) -> float | None:
@@ -55,7 +55,8 @@ def _point(point, to_user, scales_of) -> dict:
             "min_eigenvalue": None if verdict is None else _finite(verdict.min_eigenvalue),
             "stability_resolved": None if verdict is None else getattr(verdict, "resolved", None),
             "stability_edges": _edges(verdict),
-            "special": point.special, "arclength": _finite(point.arclength), "check_residual": _finite(point.check)}
+            "special": point.special, "arclength": _finite(point.arclength), "check_residual": _finite(point.check),
+            "stability_energy_test": None if verdict is None else getattr(verdict, "energy_test", None)}
 
 
 def branch_document(branch: Branch, *, param: str, to_user, stability_available: bool, target_user,
@@ -87,6 +88,7 @@ def branch_document(branch: Branch, *, param: str, to_user, stability_available:
                "total_twist": points[first]["total_twist"], "twisting_moment": points[first]["twisting_moment"],
                "stability_resolved": points[first]["stability_resolved"]},
            "unresolved_points": [i for i, p in enumerate(points) if p["stability_resolved"] is False],
+           "approximate_points": [i for i, p in enumerate(points) if p["stability_energy_test"] is False],
            "stability": method if stability_available else
            "not assessed (heavyrod.stability is not installed): stable and stability_index are null",
            "n_points": len(points), "corrector_solves": branch.solves, "newton_iterations": branch.iterations,
@@ -150,6 +152,13 @@ def critical_point(doc: dict) -> dict | None:
                        + (f": not resolved even at {edges} edges" if edges else "")
                        + "): the branch may lose stability earlier or later than reported; assess those points "
                          "with heavyrod.stability.assess(solution, n_edges=...) at more edges")
+    approximate = [i for i, p in enumerate(doc["points"][:index + 1]) if p.get("stability_energy_test") is False]
+    out["approximate"] = bool(approximate)
+    if approximate:
+        out["note"] = ((out["note"] + "; it also ") if "note" in out else "") + (
+            "rests on verdicts that are not energy tests (the twisted touchdown lay: the lift-off test is the "
+            "touchdown model's determinant test, docs/stability.md \"Touchdown solutions\"): the critical "
+            "value is the model's, and the two twist controls may place it differently")
     return out
 
 

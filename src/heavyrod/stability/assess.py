@@ -23,6 +23,7 @@ from .discrete import DiscreteRod, layer_mesh
 from .liftoff import LiftOff, liftoff_test
 
 __all__ = ["Stability", "Resolution", "assess", "assess_refined", "BranchAssessment", "unresolved_note",
+           "approximate_note",
            "stability_document", "discrete_rod", "DEFAULT_EDGES", "MAX_REFINED_EDGES"]
 
 DEFAULT_EDGES = 240          # edges of the fine discretisation (the coarse one has half)
@@ -77,6 +78,10 @@ class Stability:
         can the touchdown point run?) whose unstable verdict adds one to ``index``; None otherwise.
     model : what was assessed (the rod clamped at both ends; or the suspended span held at the TDP plus
         the lift-off test; or, on a sliding floor, the held span alone: a lower bound of the index).
+    energy_test : the verdict is that of an energy (the clamped rod; a touchdown lay whose lift-off test
+        is an energy test, :attr:`~heavyrod.stability.liftoff.LiftOff.energy_test`).  False for a twisted
+        or laterally bent touchdown lay: its verdict is the touchdown model's determinant test, and the two
+        twist controls' verdicts need not obey index(rotation) <= index(torque).
     """
 
     stable: bool
@@ -90,6 +95,7 @@ class Stability:
     seconds: float
     liftoff: LiftOff | None = None
     model: str = "clamped"
+    energy_test: bool = True
 
     @property
     def n_edges(self) -> int:
@@ -102,7 +108,7 @@ class Stability:
             "stability_method": self.method, "stability_control": self.control,
             "stability_resolved": self.resolved, "stability_edges": [self.coarse.n_edges, self.fine.n_edges],
             "stability_index_coarse": self.coarse.index, "min_eigenvalue_coarse": self.coarse.min_eigenvalue,
-            "stability_model": self.model,
+            "stability_model": self.model, "stability_energy_test": self.energy_test,
             **({} if self.liftoff is None else self.liftoff.to_dict()),
         }
 
@@ -227,15 +233,20 @@ def assess(solution: RodSolution, n_edges: int = DEFAULT_EDGES, control: str | N
                    f"{'stable' if liftoff.stable else 'UNSTABLE'})")
     elif model != "clamped":
         method += "; " + model
+    energy_test = liftoff is None or liftoff.energy_test
+    if not energy_test:
+        model += f" ({_APPROXIMATE})"
     index = fine.index + (0 if liftoff is None or liftoff.stable else 1)
     # a failed lift-off test is not resolved; a sliding floor has none (its model says: a lower bound)
     resolved = _resolved(coarse, fine) and (_clear(liftoff) if liftoff is not None else _LIFTOFF_FAILED not in model)
     return Stability(stable=bool(index == 0 and fine.min_eigenvalue > 0), index=index,
                      min_eigenvalue=fine.min_eigenvalue, method=method, control=control, fine=fine,
                      coarse=coarse, resolved=resolved, seconds=time.perf_counter() - start,
-                     liftoff=liftoff, model=model)
+                     liftoff=liftoff, model=model, energy_test=energy_test)
 
 
+_APPROXIMATE = ("approximate: not an energy test, the twist and the lateral moment at the touchdown point "
+                "release energy that the touchdown conditions do not balance")
 _TOUCHDOWN_MODEL = "touchdown: the suspended span held at the touchdown point, plus the lift-off test"
 _LIFTOFF_FAILED = "the lift-off test failed"
 
@@ -321,6 +332,17 @@ def unresolved_note(st: Stability) -> str:
             f"refine with heavyrod.stability.assess(solution, n_edges=...)")
 
 
+def approximate_note(st: Stability) -> str:
+    """What a verdict that is not an energy test means (``stability_note`` of the JSON documents)."""
+    g = st.liftoff.unbalanced_release if st.liftoff is not None else float("nan")
+    return (f"APPROXIMATE: the touchdown lay is twisted or bent laterally at the touchdown point, where the "
+            f"touchdown conditions leave a configurational force of {g:.3g} x the tension there unbalanced "
+            f"(the twist and the lateral moment released as the line lifts off); the verdict is the "
+            f"determinant test of the touchdown model's equations, not a proof of stability, and the two twist "
+            f"controls' verdicts may disagree with the order of an energy (docs/stability.md, "
+            f"\"Touchdown solutions\")")
+
+
 def stability_document(solution: RodSolution, n_edges: int = DEFAULT_EDGES, max_edges: int | None = None) -> dict:
     """The ``--stability`` keys of the JSON documents: :meth:`Stability.to_dict` for a successful
     solution, the same keys with null values (and the reason) otherwise.
@@ -337,6 +359,7 @@ def stability_document(solution: RodSolution, n_edges: int = DEFAULT_EDGES, max_
                                     "conservative), so the energy test does not apply"}
     st = assess_refined(solution, n_edges, max_edges)
     doc = {**st.to_dict(), "stability_seconds": st.seconds}
-    if not st.resolved:
-        doc["stability_note"] = unresolved_note(st)
+    notes = ([] if st.resolved else [unresolved_note(st)]) + ([] if st.energy_test else [approximate_note(st)])
+    if notes:
+        doc["stability_note"] = "; ".join(notes)
     return doc

@@ -33,6 +33,19 @@ the line, ``dv/dX_T < 0``; moving it sideways bends it back, ``dkappa_z/dZ_T < 0
 ``sign det J_sub = (-1)^(m-1)``: the lift-off is stable when ``(-1)^m det J > 0``.
 Counting the sign of det J rather than of dkappa_y/dell keeps the verdict free of the zeros of J_sub,
 where the held family turns in ell without any change of the touchdown problem.
+
+The test is an energy test only where the touchdown conditions are the stationarity of the energy in
+ell.  The span's energy changes with ell at the rate ``-(eps^2 |R''(0)|^2 + kappa eps^2 tau^2)/2``
+(tau = 2 pi Tw/ell, the twist rate); the conditions balance the part ``eps^2 kappa_y^2/2`` only, and
+leave the configurational force
+
+    g = (eps^2 kappa_z^2 + kappa eps^2 tau^2) / 2         (kappa_z = R''(0).k)
+
+to the model's laid line (which carries the torque, its rotation not in the energy) and, "fixed", to
+the floor's friction.  Where ``g`` is not negligible against the tension at the TDP the equilibrium is
+not a stationary point of an energy, and the verdict is the determinant test of the model's own
+equations, not a stability proof: the two twist controls' verdicts then need not obey the order of a
+variational problem (index(rotation) <= index(torque)).  :attr:`LiftOff.energy_test` says which.
 """
 from __future__ import annotations
 
@@ -45,10 +58,15 @@ import numpy as np
 from ..errors import InputError
 from ..problem import SpecifiedRotation, SpecifiedTorque
 
-__all__ = ["LiftOff", "liftoff_test", "DEFAULT_DELTA"]
+__all__ = ["LiftOff", "liftoff_test", "unbalanced_release", "DEFAULT_DELTA", "ENERGY_TEST_TOL"]
 
 DEFAULT_DELTA = 1e-4     # central-difference step of ell, X_T, Z_T (reference lengths; ell ~ 1)
 _SOLVE_TOL = 1e-10       # tolerance of the clamped solves (their noise / delta stays ~1e-6)
+# g / T_TDP above this: not an energy test.  The twist part is g/T = Q^2/(2 K T) = (2/kappa) h, h the
+# hockling index Q^2/(4 B T) at the TDP: 1e-3 is h ~ 4e-4 (kappa = 0.75), three orders below the hockling
+# warning (0.5), where the twist has no say in the stability.  The geometric twist of an unturned lay
+# with the vessel yawed 10 deg gives 1e-5; the touchdown power cable at 15 turns 2.6.
+ENERGY_TEST_TOL = 1e-3
 
 
 @dataclass(frozen=True)
@@ -59,6 +77,11 @@ class LiftOff:
     determinant : det J.  stable : ``(-1)^m det J > 0`` (module docstring).  curvature_rate :
     dkappa_y/dell along the held family (det J / det J_sub; infinite where the family turns in ell).
     seconds : wall time (2 m + 1 clamped solves).
+    unbalanced_release : g / T_TDP, the configurational force of the twist and the lateral bending at the
+        TDP that the touchdown conditions leave unbalanced (module docstring), over the tension there.
+    energy_test : ``unbalanced_release <= ENERGY_TEST_TOL``: the touchdown conditions are the energy's
+        stationarity in ell (an untwisted lay, no lateral moment at the TDP), and the verdict is an
+        energy verdict; otherwise it is the determinant test of the touchdown model's equations.
     """
 
     unknowns: tuple[str, ...]
@@ -68,10 +91,13 @@ class LiftOff:
     stable: bool
     curvature_rate: float
     seconds: float
+    unbalanced_release: float = 0.0
+    energy_test: bool = True
 
     def to_dict(self) -> dict:
         return {"liftoff_stable": self.stable, "liftoff_determinant": self.determinant,
-                "liftoff_curvature_rate": self.curvature_rate if np.isfinite(self.curvature_rate) else None}
+                "liftoff_curvature_rate": self.curvature_rate if np.isfinite(self.curvature_rate) else None,
+                "liftoff_unbalanced_release": self.unbalanced_release, "liftoff_energy_test": self.energy_test}
 
 
 def _conditions(touchdown, span, ell: float, X: float) -> np.ndarray:
@@ -86,6 +112,16 @@ def _conditions(touchdown, span, ell: float, X: float) -> np.ndarray:
     else:
         v = float(touchdown.A1[0]) - X
     return np.array([R2[1], v, R2[2]])
+
+
+def unbalanced_release(touchdown, span, ell: float) -> float:
+    """g / T_TDP of a converged clamped span of length ``ell`` (module docstring; reference units)."""
+    kappa_z = float(span.derivative(np.array([0.0]), 2)[2, 0]) / ell
+    tau = 2.0 * np.pi * float(span.total_twist) / ell
+    eps2 = touchdown.epsilon ** 2
+    g = 0.5 * (eps2 * kappa_z ** 2 + touchdown.kappa * eps2 * tau ** 2)
+    tension = float(np.asarray(span.tension(np.array([0.0]))).ravel()[0]) * ell
+    return g / abs(tension) if tension != 0.0 else float("inf")
 
 
 def liftoff_test(solution, problem=None, delta: float = DEFAULT_DELTA) -> LiftOff:
@@ -132,7 +168,9 @@ def liftoff_test(solution, problem=None, delta: float = DEFAULT_DELTA) -> LiftOf
     det = float(np.linalg.det(J))
     sub = float(np.linalg.det(J[1:, 1:]))
     rate = det / sub if sub != 0.0 else float("inf")
+    release = unbalanced_release(touchdown, base, ell0)
     names = ("ell", "X_T", "Z_T")[:m]
     rows = ("kappa_y", touchdown.vessel_input[0], "kappa_z")[:m]
     return LiftOff(unknowns=names, conditions=rows, jacobian=J, determinant=det,
-                   stable=bool((-1) ** m * det > 0.0), curvature_rate=rate, seconds=time.perf_counter() - start)
+                   stable=bool((-1) ** m * det > 0.0), curvature_rate=rate, seconds=time.perf_counter() - start,
+                   unbalanced_release=release, energy_test=bool(release <= ENERGY_TEST_TOL))
