@@ -5,12 +5,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import heavyrod
-from heavyrod.numeric.branches import follow_problem, twist_functionals, twisting_moment_of
+from heavyrod.numeric.branches import follow_problem, phi1_of, twist_functionals, twisting_moment_of
 from heavyrod.numeric.continuation import ContinuationOptions, follow
 from heavyrod.numeric.touchdown import solve_touchdown
 from heavyrod.problem import RodProblem, SpecifiedRotation, SpecifiedTorque
@@ -255,3 +256,64 @@ def test_torque_controlled_touchdown_branch_exchanges_stability_at_the_extremum_
     fold_phi1 = in_q.points[folds[0].index].functionals["phi1"]
     assert 62.0 < at.lam < 63.97 and at.lam == pytest.approx(fold_phi1, abs=5e-3)
     assert reported[0].value == pytest.approx(twisting_moment_of(in_q.points[folds[0].index].solution), rel=1e-7)
+
+
+HOCKLING = Path(__file__).resolve().parents[1] / "examples" / "lay" / "power_cable_hockling.toml"
+
+
+def _hockling_on_touchdown_floor(tmp_path, torque: str):
+    """The touchdown power cable with the clamp torque held at ``torque`` (a cold lay solve)."""
+    from heavyrod.lay import LayCase, analyse
+
+    case = tmp_path / "cable.toml"
+    case.write_text(HOCKLING.read_text().replace('model = "clamped"', 'model = "touchdown"')
+                    .replace('clamp_rotation = "0 deg"', f'clamp_torque = "{torque}"'))
+    solution = analyse(LayCase.from_toml(case)).solution
+    assert solution.success
+    return solution
+
+
+def test_rotation_index_never_exceeds_torque_index_where_the_verdict_is_an_energy_test(touchdown_branch, g2_branch,
+                                                                                     tmp_path):
+    """index(rotation) <= index(torque) for one equilibrium under both controls: torque control frees the
+    end rotation, so it admits more perturbations (a rank-one positive term apart: docs/stability.md, S3,
+    S4).  It must hold wherever the verdict is an energy's: the clamped rod (strictly on G2 between the
+    maximum of Tw and the fold in phi1, rotation 0 and torque 1), and untwisted touchdown lays, planar or
+    yawed, in both lateral modes (where the twist control is moot: the same verdict).  On the twisted
+    touchdown lay the lift-off test is the model's determinant test, not an energy's, and the touchdown
+    power cable between its folds in phi1 (15.054, 15.007 turns) violates the order -- torque-held stable,
+    clamp-held unstable: that verdict must say it is approximate, in the JSON and its note."""
+    from heavyrod.stability import stability_document
+
+    pairs = []
+    for lateral in ("free", "fixed"):
+        for psi1 in (0.0, math.radians(10.0)):
+            state = solve_touchdown(dataclasses.replace(touchdown(lateral=lateral), psi1=psi1))
+            pairs.append(("untwisted", state))
+    between = [p for p in g2_branch.points if 22.06 < p.lam < 22.17 and p.special is None]
+    assert between
+    pairs += [("g2", p.solution) for p in (g2_branch.points[0], between[0])]
+    pairs += [("twisted", touchdown_branch.points[k].solution) for k in (0, 1, -1)]
+    middle = _hockling_on_touchdown_floor(tmp_path, "29.55 kN*m")
+    assert 15.007 < phi1_of(middle) / (2 * math.pi) < 15.054           # the middle state of the double fold
+    pairs.append(("twisted", middle))
+    strict = violated = 0
+    for kind, state in pairs:
+        rotation, torque = assess(state, EDGES, control="rotation"), assess(state, EDGES, control="torque")
+        assert rotation.control == "rotation" and torque.control == "torque"
+        assert rotation.energy_test == torque.energy_test == (kind != "twisted"), (kind, rotation.model)
+        if kind == "untwisted":
+            assert rotation.liftoff.unbalanced_release < 1e-3 and rotation.index == torque.index
+        if rotation.energy_test:
+            assert rotation.index <= torque.index, (kind, rotation.index, torque.index)
+            strict += rotation.index < torque.index
+        else:
+            # the twist's release at the TDP, Q^2/(2 K T), is of the order of the tension there
+            assert rotation.liftoff.unbalanced_release > 1.0 and "approximate" in rotation.model
+            violated += rotation.index > torque.index
+    assert strict == 1 and violated == 1
+    rotation, torque = assess(middle, control="rotation"), assess(middle, control="torque")
+    assert (rotation.index, torque.index) == (1, 0) and rotation.resolved and torque.resolved
+    doc = stability_document(middle)
+    assert doc["stability_energy_test"] is False and doc["stable"] is True
+    assert doc["stability_note"].startswith("APPROXIMATE")
