@@ -4,13 +4,16 @@ elsewhere only at a located branch point (docs/stability.md, "Touchdown solution
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
+from typer.testing import CliRunner
 
 import heavyrod
+from heavyrod.cli import app
 from heavyrod.numeric.branches import follow_problem, phi1_of, twist_functionals, twisting_moment_of
 from heavyrod.numeric.continuation import ContinuationOptions, follow
 from heavyrod.numeric.touchdown import solve_touchdown
@@ -317,3 +320,9 @@ def test_rotation_index_never_exceeds_torque_index_where_the_verdict_is_an_energ
     doc = stability_document(middle)
     assert doc["stability_energy_test"] is False and doc["stable"] is True
     assert doc["stability_note"].startswith("APPROXIMATE")
+    # heavyrod lay --stability says so too, in the table, the warning and the JSON
+    res = CliRunner().invoke(app, ["lay", str(tmp_path / "cable.toml"), "--stability", "--json", str(tmp_path / "c.json")])
+    assert res.exit_code == 0, res.output
+    assert "(APPROXIMATE)" in res.output and "WARNING: stability verdict APPROXIMATE" in res.output
+    lay_doc = json.loads((tmp_path / "c.json").read_text())
+    assert lay_doc["stability_energy_test"] is False and lay_doc["liftoff_energy_test"] is False

@@ -141,6 +141,8 @@ def _stability_rows(table, summary: dict) -> None:
                    else f"UNSTABLE (index {summary['stability_index']})")
         if summary["stable"] is not None and not summary.get("stability_resolved", True):
             verdict += " (NOT resolved)"
+        if summary["stable"] is not None and summary.get("stability_energy_test") is False:
+            verdict += " (APPROXIMATE)"
         table.add_row(f"stability ({summary.get('stability_control', 'n/a')} control)", verdict, "")
         if summary.get("min_eigenvalue") is not None:
             table.add_row("  smallest eigenvalue", f"{summary['min_eigenvalue']:.6g}", "")
