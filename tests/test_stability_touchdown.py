@@ -321,7 +321,8 @@ def test_rotation_index_never_exceeds_torque_index_where_the_verdict_is_an_energ
     assert doc["stability_energy_test"] is False and doc["stable"] is True
     assert doc["stability_note"].startswith("APPROXIMATE")
     # heavyrod lay --stability says so too, in the table, the warning and the JSON
-    res = CliRunner().invoke(app, ["lay", str(tmp_path / "cable.toml"), "--stability", "--json", str(tmp_path / "c.json")])
+    res = CliRunner().invoke(app, ["lay", str(tmp_path / "cable.toml"), "--stability",
+                                   "--json", str(tmp_path / "c.json")])
     assert res.exit_code == 0, res.output
     assert "(APPROXIMATE)" in res.output and "WARNING: stability verdict APPROXIMATE" in res.output
     lay_doc = json.loads((tmp_path / "c.json").read_text())
