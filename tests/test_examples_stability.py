@@ -132,6 +132,13 @@ def test_hockling_cable_on_a_touchdown_floor_loses_stability_at_its_fold(tmp_pat
     assert doc["critical_clamp_rotation"] / TURN == pytest.approx(15.054, abs=1e-3)
     assert doc["critical_point"]["kind"] == "fold" and doc["critical_point"]["parameter"] == "phi1"
     assert doc["critical_twisting_moment"] == pytest.approx(29.48e3, rel=1e-3)
+    # twisted out of the plane: the verdicts are the touchdown model's determinant test, and say so
+    assert doc["critical_point"]["approximate"] and "not energy tests" in doc["critical_point"]["note"]
+    assert "WARNING: the critical point" in res.output
+    # from the first fraction of a turn on (g/T_TDP ~ 2.6 (Tw/15 turns)^2 > 1e-3 from Tw ~ 0.3)
+    k = doc["approximate_points"][0]
+    assert k >= 1 and doc["approximate_points"] == list(range(k, len(doc["points"])))
+    assert doc["points"][k]["total_twist"] < 1.0 and doc["points"][0]["stability_energy_test"] is True
 
 
 @pytest.mark.slow

@@ -60,7 +60,10 @@ def test_lay_touchdown_stability_says_how_it_was_obtained(tmp_path):
     assert doc["liftoff_stable"] is True and doc["liftoff_curvature_rate"] < 0
     assert "lift-off" in doc["stability_model"] and "lift-off test" in doc["stability_method"]
     assert doc["stability_resolved"] is True and doc["stability_edges"] == [120, 240]
-    assert "stability_note" not in doc
+    # resolved, but 5 turns of twist: the lift-off test is the model's, not an energy's (g/T_TDP ~ 0.3)
+    assert doc["stability_energy_test"] is False and doc["liftoff_unbalanced_release"] > 1e-3
+    assert doc["stability_note"].startswith("APPROXIMATE") and "NOT resolved" not in doc["stability_note"]
+    assert "(APPROXIMATE)" in out.output
     assert "lift-off (touchdown point)" in out.output and "240 edges" in out.output
 
 
