@@ -80,6 +80,12 @@ def _summary(doc: dict) -> str:
              f"{doc['corrector_solves']} corrector solves in {doc['seconds']:.3g} s",
              f"  {doc['message']}"]
     for sp in doc["special_points"]:
+        if not sp.get("located", True):
+            lo, hi = sp["bracket"]["indices"]
+            lines.append(f"  WARNING: {sp['kind']} of {sp['parameter']} NOT located, between points {lo} and {hi} "
+                         f"({doc['param']} = {sp['bracket']['value'][0]:.8g} .. {sp['bracket']['value'][1]:.8g}): "
+                         f"{sp['note']}")
+            continue
         where = "" if doc["param"] == "phi1" else f"{doc['param']} = {sp['value']:.8g}, "
         lines.append(f"  {sp['kind']} of {sp['parameter']} at point {sp['index']}: {where}"
                      f"phi1 = {sp['phi1_deg']:.8g} deg, Tw = {sp['total_twist']:.8g}")

@@ -70,9 +70,16 @@ def branch_document(branch: Branch, *, param: str, to_user, stability_available:
     special = []
     for sp in branch.special_points:
         pt = points[sp.index]
-        special.append({"kind": sp.kind, "parameter": sp.parameter, "index": sp.index,
-                        "phi1_deg": pt["phi1_deg"], "total_twist": pt["total_twist"], "value": pt["value"],
-                        "arclength_tolerance": sp.tolerance, "solves": sp.solves})
+        entry = {"kind": sp.kind, "parameter": sp.parameter, "index": sp.index,
+                 "phi1_deg": pt["phi1_deg"], "total_twist": pt["total_twist"], "value": pt["value"],
+                 "arclength_tolerance": sp.tolerance, "solves": sp.solves, "located": sp.located}
+        if not sp.located:    # reported with its bracket: the point at index is the bracket's second end
+            ends = [points[i] for i in sp.bracket]
+            entry.update({"arclength_tolerance": None, "estimate": to_user(sp.lam),
+                          "bracket": {"indices": list(sp.bracket), "value": [e["value"] for e in ends],
+                                      "phi1_deg": [e["phi1_deg"] for e in ends]},
+                          "note": sp.note})
+        special.append(entry)
     first = next((i for i, p in enumerate(points) if p["stable"] is False), None)
     # the verdicts of the CLI's branches are heavyrod.stability's (stability_function)
     method = next((cast("Stability", p.stability).method for p in branch.points if p.stability is not None), None)
@@ -127,7 +134,7 @@ def critical_point(doc: dict) -> dict | None:
         k = first["index"]
         # a located special point is the last stable or the first unstable point of the change; a fold of
         # the held load first (the index changes there), then any other fold
-        located = [sp for sp in doc["special_points"] if k - 1 <= sp["index"] <= k]
+        located = [sp for sp in doc["special_points"] if k - 1 <= sp["index"] <= k and sp.get("located", True)]
         sp = min(located, key=lambda sp: (sp["kind"] != "fold", sp["parameter"] != doc.get("fold_parameter"),
                                           sp["index"]), default=None)
         candidates.append((k, "first_unstable_point", None) if sp is None

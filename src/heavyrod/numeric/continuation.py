@@ -296,7 +296,12 @@ class SpecialPoint:
     """A located fold or branch point: ``kind`` ("fold" or "branch_point"), ``parameter`` (the scalar
     with the extremum for a fold, the continuation parameter for a branch point), ``index`` into the
     branch's points, ``lam`` and ``value`` (of ``parameter``) there, ``tolerance`` (arclength), and the
-    number of corrector solves the location took."""
+    number of corrector solves the location took.
+
+    A branch point whose bisection failed is reported all the same, with ``located`` False: ``bracket``
+    the indices of the two points with different indices between which it lies, ``index`` the second of
+    them, ``lam`` (= ``value``) the zero of the smallest eigenvalue interpolated linearly between the
+    narrowest bracket the bisection reached, and ``note`` why it was not located."""
 
     kind: str
     parameter: str
@@ -305,6 +310,9 @@ class SpecialPoint:
     value: float
     tolerance: float
     solves: int
+    located: bool = True
+    bracket: tuple[int, int] | None = None
+    note: str | None = None
 
 
 @dataclass(frozen=True)
@@ -432,6 +440,7 @@ class _Engine:
 
         self.cache = problem_and_system
         self.systems = lambda lam: problem_and_system(lam)[1]
+        self.span = False          # steps measured over the whole span (set by run, see measure)
 
     # -- coordinates --------------------------------------------------------------------------------
     def weights(self, size: int) -> np.ndarray:
@@ -442,6 +451,27 @@ class _Engine:
     def norm(self, dz: np.ndarray) -> float:
         return float(np.sqrt(np.sum(self.weights(dz.size) * dz * dz)))
 
+    def measure(self, state: Callable[[np.ndarray], np.ndarray], p: np.ndarray) -> float:
+        """The length of a change (state: x -> (n, m) change of the state, p: of the parameters, lam
+        last) in the norm the steps are taken in: the W-norm of z = (y(0), p) for a fixed length; for an
+        unknown length (a touchdown span), whose state at x = 0 is the lift-off point's -- nearly still
+        while the span changes shape --, the L2 norm of the state over the whole span (Gauss-Legendre in
+        x) in place of y(0)."""
+        if not self.span:
+            return self.norm(np.concatenate([state(np.array([0.0]))[:, 0], p]))
+        y = state(_SPAN_NODES)
+        return float(np.sqrt(np.sum(_SPAN_WEIGHTS * y * y) + np.sum(self.weights(p.size) * p * p)))
+
+    def distance(self, b: "_Point", a: "_Point") -> float:
+        return self.measure(lambda x: b.state(x) - a.state(x), b.result.p - a.result.p)
+
+    def step_normal(self, tau: "_Direction") -> np.ndarray:
+        """The normal of the arclength condition N(z) = normal . (z - z_j) - ds: the hyperplane through the
+        predicted point z_j + ds tau normal to tau's z-coordinates (in the W-metric); with the z-norm
+        (tau a unit in it) that is W tau."""
+        normal = self.weights(tau.z.size) * tau.z
+        return normal / float(normal @ tau.z) if self.span else normal
+
     def parameter_direction(self, j: int, direction: float) -> _Direction:
         point = self.points[j]
         n, k1 = point.result.y.shape[0], point.result.p.size
@@ -451,7 +481,7 @@ class _Engine:
 
     def chord(self, i: int, j: int) -> _Direction:
         a, b = self.points[i], self.points[j]
-        length = self.norm(b.z - a.z)
+        length = self.distance(b, a)
         return _Direction(lambda x: (b.state(x) - a.state(x)) / length,
                           (b.result.p - a.result.p) / length)
 
@@ -486,7 +516,7 @@ class _Engine:
         if not lin.success or sol is None:  # a converged result has its polynomial
             return None
         v = _Direction(sol, lin.p)
-        length = self.norm(v.z)
+        length = self.measure(sol, lin.p)
         return _Direction(lambda x: sol(x) / length, lin.p / length)
 
     # -- one corrector solve ------------------------------------------------------------------------
@@ -530,8 +560,9 @@ class _Engine:
                                               notes=(f"a point of the branch in {self.parameter}",)))
         values = {self.parameter: lam}
         values.update({name: float(g(solution)) for name, g in self.functionals.items()})
-        arclength = 0.0 if previous is None else previous.public.arclength + self.norm(
-            np.concatenate([result.y[:, 0], result.p]) - previous.z)
+        sol = result.sol
+        arclength = 0.0 if previous is None or sol is None else previous.public.arclength + self.measure(
+            lambda x: sol(x) - previous.state(x), result.p - previous.result.p)
         public = BranchPoint(lam=lam, solution=solution, arclength=arclength, functionals=values, check=check,
                              iterations=result.iterations, special=special)
         return _Point(result, public)
@@ -548,6 +579,11 @@ class _Engine:
     # -- the loop -----------------------------------------------------------------------------------
     def run(self, start_result: CollocationResult, lam0: float) -> BranchStatus:
         opts = self.options
+        try:
+            length = getattr(self.systems(lam0), "length", None)
+        except InputError:
+            length = None
+        self.span = bool(getattr(length, "unknown", False))
         first = self.make_point(dataclasses.replace(start_result, p=np.append(start_result.p, lam0)), None)
         if first is None:
             return BranchStatus.START_FAILED
@@ -566,7 +602,7 @@ class _Engine:
                 self.append(self.assess(new))
                 self.events()
                 return self.finish(BranchStatus.COMPLETED)
-            normal = self.weights(base.z.size) * tau.z
+            normal = self.step_normal(tau)
             new = self.correct(base, lambda x, _b=base, _t=tau, _d=ds: _b.state(x) + _d * _t.state(x),
                                base.result.p + ds * tau.p, normal, base.z, ds)
             if new is None or self._jumped(new, base, tau, ds):
@@ -606,7 +642,9 @@ class _Engine:
 
     def _jumped(self, new: _Point, base: _Point, tau: _Direction, ds: float) -> bool:
         """A corrector that lands farther from the prediction than the step has jumped (branches)."""
-        return self.norm(new.z - base.z - ds * tau.z) > (10.0 if tau.approximate else 1.0) * ds
+        miss = self.measure(lambda x: new.state(x) - base.state(x) - ds * tau.state(x),
+                            new.result.p - base.result.p - ds * tau.p)
+        return miss > (10.0 if tau.approximate else 1.0) * ds
 
     # -- events -------------------------------------------------------------------------------------
     def events(self):
@@ -644,26 +682,29 @@ class _Engine:
         return any(sp.kind == "fold" and sp.parameter == self.parameter
                    and lo <= self.points[sp.index].public.arclength <= hi for sp in self.special)
 
-    def on_chord(self, i0: int, i2: int):
+    def on_chord(self, i0: int, i2: int, learn: bool = False):
         """(sigma -> solved point or None, chord length) on the hyperplanes normal to the chord from
-        point i0 to point i2, predicted by piecewise-linear interpolation of the points in between."""
-        members = list(range(i0, i2 + 1))
+        point i0 to point i2, predicted by piecewise-linear interpolation of the points in between (and,
+        with ``learn``, of the points solved on the chord so far)."""
         a = self.points[i0]
         length = self.norm(self.points[i2].z - a.z)
         tau = (self.points[i2].z - a.z) / length
         normal = self.weights(tau.size) * tau
-        sig = np.array([normal @ (self.points[i].z - a.z) for i in members])
+        known = [(float(normal @ (self.points[i].z - a.z)), self.points[i]) for i in range(i0, i2 + 1)]
         cache: dict[float, _Point | None] = {}
 
         def solve_at(sigma: float) -> _Point | None:
             if sigma in cache:
                 return cache[sigma]
-            m = int(np.clip(np.searchsorted(sig, sigma) - 1, 0, len(members) - 2))
-            lo, hi = self.points[members[m]], self.points[members[m + 1]]
-            w = (sigma - sig[m]) / (sig[m + 1] - sig[m]) if sig[m + 1] != sig[m] else 0.0
+            sig = np.array([k[0] for k in known])
+            m = int(np.clip(np.searchsorted(sig, sigma) - 1, 0, len(known) - 2))
+            (s_lo, lo), (s_hi, hi) = known[m], known[m + 1]
+            w = (sigma - s_lo) / (s_hi - s_lo) if s_hi != s_lo else 0.0
             guess = lambda x, _lo=lo, _hi=hi, _w=w: (1.0 - _w) * _lo.state(x) + _w * _hi.state(x)
             point = self.correct(lo, guess, (1.0 - w) * lo.result.p + w * hi.result.p, normal, a.z, sigma)
             cache[sigma] = point
+            if learn and point is not None:
+                known.insert(m + 1, (sigma, point))
             return point
 
         return solve_at, length, a
@@ -690,50 +731,99 @@ class _Engine:
         return True
 
     def locate_branch_point(self, i1: int, i2: int):
-        """Bisect the chord from point i1 to point i2 on the change of the stability index."""
-        solve_at, length, a = self.on_chord(i1, i2)
+        """Bisect the chord from point i1 to point i2 on the change of the stability index.  Each trial
+        point is predicted from the two converged points that bracket it; a trial whose corrector fails
+        is retried nearer the bracket's ends (at 1/4, 3/4, 1/8, 7/8 of it).  When no trial converges the
+        branch point is reported unlocated, with its bracket (:class:`SpecialPoint`)."""
+        solve_at, length, a = self.on_chord(i1, i2, learn=True)
         before = self.solves
-        start = self.points[i1].public.stability
-        if start is None:  # called between two assessed points only (branch_point_between)
+        start, end = self.points[i1].public.stability, self.points[i2].public.stability
+        if start is None or end is None:  # called between two assessed points only (branch_point_between)
             raise RuntimeError("a branch point located from a point without a stability verdict")
-        index0 = start.index
-        lo, hi, last = 0.0, length, None
-        while hi - lo > self.options.locate_tol:
-            mid = 0.5 * (lo + hi)
-            point = solve_at(mid)
-            if point is None:
-                break
-            point = self.assess(point)
-            if not _reliable(point.public.stability):
-                break
-            if point.public.stability.index == index0:
-                lo = mid
+        index0, tol = start.index, self.options.locate_tol
+        lo, hi = (0.0, self.points[i1]), (length, self.points[i2])
+        mu = {0.0: _smallest(start), length: _smallest(end)}
+        last, failed, kept = None, None, None
+        while hi[0] - lo[0] > tol:
+            # regula falsi on the smallest eigenvalue (Illinois: an end kept twice has its value halved),
+            # nudged at least tol/2 inside the bracket; the midpoint without eigenvalues of opposite signs
+            m_lo, m_hi = mu.get(lo[0]), mu.get(hi[0])
+            first = 0.5
+            if m_lo is not None and m_hi is not None and m_lo * m_hi < 0.0:
+                first = m_lo / (m_lo - m_hi)
+                first = min(max(first, 0.5 * tol / (hi[0] - lo[0])), 1.0 - 0.5 * tol / (hi[0] - lo[0]))
+            for fraction in (first, 0.5, 0.25, 0.75, 0.125, 0.875):
+                sigma = lo[0] + fraction * (hi[0] - lo[0])
+                point = solve_at(sigma)
+                point = None if point is None else self.assess(point)
+                if point is not None and _reliable(point.public.stability):
+                    break
+                failed = sigma
             else:
-                hi, last = mid, point
-        if last is not None:
-            self.insert(last, "branch_point", self.parameter, before, a)
+                break
+            mu[sigma] = _smallest(point.public.stability)
+            side = "lo" if point.public.stability.index == index0 else "hi"
+            if side == kept:          # Illinois: the other end has stayed twice
+                other = hi[0] if side == "lo" else lo[0]
+                if mu.get(other) is not None:
+                    mu[other] *= 0.5
+            kept = side
+            if side == "lo":
+                lo = (sigma, point)
+            else:
+                hi = last = (sigma, point)
+        if hi[0] - lo[0] <= self.options.locate_tol:
+            if last is not None:    # else the change is within locate_tol of point i2 itself
+                self.insert(last[1], "branch_point", self.parameter, before, a)
+            return
+        # not located: reported with its bracket and the zero of the smallest eigenvalue across it
+        mu = [_smallest(p.public.stability) for p in (lo[1], hi[1])]
+        lam_lo, lam_hi = lo[1].public.lam, hi[1].public.lam
+        estimate = (lam_lo + mu[0] / (mu[0] - mu[1]) * (lam_hi - lam_lo)
+                    if None not in mu and mu[0] != mu[1] and mu[0] * mu[1] <= 0.0 else 0.5 * (lam_lo + lam_hi))
+        note = (f"the stability index changes from {index0} to {end.index} between {self.parameter} = "
+                f"{lam_lo:.8g} and {lam_hi:.8g}, but the bisection's corrector did not converge "
+                f"(at arclength {failed:.3g} of {length:.3g} along the chord): not located; "
+                f"{self.parameter} = {estimate:.8g} is the zero of the smallest eigenvalue interpolated "
+                f"linearly across that bracket")
+        self.special.append(SpecialPoint(kind="branch_point", parameter=self.parameter, index=i2, lam=estimate,
+                                         value=estimate, tolerance=abs(lam_hi - lam_lo),
+                                         solves=self.solves - before, located=False, bracket=(i1, i2), note=note))
 
     def insert(self, point: _Point, kind: str, name: str, solves_before: int, anchor: _Point):
         """Insert a located point at its place along the branch (by arclength)."""
         if point.public.stability is None:
             point = self.assess(point, singular=kind == "fold" and name == self.parameter)
-        arclength = anchor.public.arclength + self.norm(point.z - anchor.z)
+        arclength = anchor.public.arclength + self.distance(point, anchor)
         public = dataclasses.replace(point.public, arclength=arclength, special=kind)
         position = next(i for i, p in enumerate(self.points) if p.public.arclength > arclength) \
             if any(p.public.arclength > arclength for p in self.points) else len(self.points)
         self.points.insert(position, _Point(point.result, public))
         self.regular = [i + 1 if i >= position else i for i in self.regular]
-        self.special = [dataclasses.replace(sp, index=sp.index + 1) if sp.index >= position else sp
-                        for sp in self.special]
+        self.special = [dataclasses.replace(
+            sp, index=sp.index + (sp.index >= position),
+            bracket=None if sp.bracket is None else tuple(i + (i >= position) for i in sp.bracket))
+            for sp in self.special]
         self.special.append(SpecialPoint(kind=kind, parameter=name, index=position, lam=public.lam,
                                          value=public.functionals[name], tolerance=self.options.locate_tol,
                                          solves=self.solves - solves_before))
+
+
+# Gauss-Legendre nodes and weights on [0, 1] of the whole-span norm (Engine.measure)
+_SPAN_NODES, _SPAN_WEIGHTS = (0.5 * (np.polynomial.legendre.leggauss(32)[0] + 1.0),
+                              0.5 * np.polynomial.legendre.leggauss(32)[1])
 
 
 def _coarse(x: np.ndarray) -> np.ndarray:
     """The mesh a collocation result was refined from: its returned mesh is the halved one (odd size),
     and re-solving on it would double the mesh at every step."""
     return x[::2] if x.size % 2 == 1 and x.size > 2 else x
+
+
+def _smallest(verdict: StabilityVerdict | None) -> float | None:
+    """The smallest eigenvalue of a verdict, when it has one."""
+    value = getattr(verdict, "min_eigenvalue", None)
+    return None if value is None or not math.isfinite(value) else float(value)
 
 
 def _reliable(verdict: StabilityVerdict | None) -> TypeGuard[StabilityVerdict]:
