@@ -440,48 +440,41 @@ class _Engine:
 
         self.cache = problem_and_system
         self.systems = lambda lam: problem_and_system(lam)[1]
-        self.span = False          # steps measured over the whole span (set by run, see measure)
+        self.twist_scale = 1.0     # lam's scale in the W-norm (twist_scale_at, set by run)
 
     # -- coordinates --------------------------------------------------------------------------------
     def weights(self, size: int) -> np.ndarray:
         w = np.ones(size)
-        w[-1] = self.options.parameter_weight
+        w[-1] = self.options.parameter_weight * self.twist_scale**2
         return w
+
+    def twist_scale_at(self, lam: float, p: np.ndarray) -> float:
+        """|d Tw / d lam| at fixed p for a torque-held touchdown span (an unknown length under a
+        specified torque: lam sets the twist rate, Tw = rate ell), else 1.  The state at x = 0 of a span
+        is the lift-off point's, nearly still while the span twists up, and Tw is no parameter under a
+        torque: without the scale, lam (the moment Q in units of w L^2, ~0.05 on a cable) is all the
+        W-norm sees of the change, and a step of 0.3 passes the whole twist-up to the maximum of Q.
+        With it lam counts as the total twist it holds, as phi1 (radians) does under a rotation."""
+        system = self.systems(lam)
+        if getattr(system, "rotation", True) or not getattr(getattr(system, "length", None), "unknown", False):
+            return 1.0
+        h = 1e-6 * (1.0 + abs(lam))
+        slope = (self.systems(lam + h).total_twist_of(p) - self.systems(lam - h).total_twist_of(p)) / (2.0 * h)
+        return max(1.0, abs(float(slope)))
 
     def norm(self, dz: np.ndarray) -> float:
         return float(np.sqrt(np.sum(self.weights(dz.size) * dz * dz)))
-
-    def measure(self, state: Callable[[np.ndarray], np.ndarray], p: np.ndarray) -> float:
-        """The length of a change (state: x -> (n, m) change of the state, p: of the parameters, lam
-        last) in the norm the steps are taken in: the W-norm of z = (y(0), p) for a fixed length; for an
-        unknown length (a touchdown span), whose state at x = 0 is the lift-off point's -- nearly still
-        while the span changes shape --, the L2 norm of the state over the whole span (Gauss-Legendre in
-        x) in place of y(0)."""
-        if not self.span:
-            return self.norm(np.concatenate([state(np.array([0.0]))[:, 0], p]))
-        y = state(_SPAN_NODES)
-        return float(np.sqrt(np.sum(_SPAN_WEIGHTS * y * y) + np.sum(self.weights(p.size) * p * p)))
-
-    def distance(self, b: "_Point", a: "_Point") -> float:
-        return self.measure(lambda x: b.state(x) - a.state(x), b.result.p - a.result.p)
-
-    def step_normal(self, tau: "_Direction") -> np.ndarray:
-        """The normal of the arclength condition N(z) = normal . (z - z_j) - ds: the hyperplane through the
-        predicted point z_j + ds tau normal to tau's z-coordinates (in the W-metric); with the z-norm
-        (tau a unit in it) that is W tau."""
-        normal = self.weights(tau.z.size) * tau.z
-        return normal / float(normal @ tau.z) if self.span else normal
 
     def parameter_direction(self, j: int, direction: float) -> _Direction:
         point = self.points[j]
         n, k1 = point.result.y.shape[0], point.result.p.size
         p = np.zeros(k1)
-        p[-1] = direction / math.sqrt(self.options.parameter_weight)
+        p[-1] = direction / math.sqrt(self.weights(k1)[-1])
         return _Direction(lambda x: np.zeros((n, np.size(x))), p, approximate=True)
 
     def chord(self, i: int, j: int) -> _Direction:
         a, b = self.points[i], self.points[j]
-        length = self.distance(b, a)
+        length = self.norm(b.z - a.z)
         return _Direction(lambda x: (b.state(x) - a.state(x)) / length,
                           (b.result.p - a.result.p) / length)
 
@@ -516,7 +509,7 @@ class _Engine:
         if not lin.success or sol is None:  # a converged result has its polynomial
             return None
         v = _Direction(sol, lin.p)
-        length = self.measure(sol, lin.p)
+        length = self.norm(v.z)
         return _Direction(lambda x: sol(x) / length, lin.p / length)
 
     # -- one corrector solve ------------------------------------------------------------------------
@@ -560,9 +553,8 @@ class _Engine:
                                               notes=(f"a point of the branch in {self.parameter}",)))
         values = {self.parameter: lam}
         values.update({name: float(g(solution)) for name, g in self.functionals.items()})
-        sol = result.sol
-        arclength = 0.0 if previous is None or sol is None else previous.public.arclength + self.measure(
-            lambda x: sol(x) - previous.state(x), result.p - previous.result.p)
+        arclength = 0.0 if previous is None else previous.public.arclength + self.norm(
+            np.concatenate([result.y[:, 0], result.p]) - previous.z)
         public = BranchPoint(lam=lam, solution=solution, arclength=arclength, functionals=values, check=check,
                              iterations=result.iterations, special=special)
         return _Point(result, public)
@@ -580,10 +572,9 @@ class _Engine:
     def run(self, start_result: CollocationResult, lam0: float) -> BranchStatus:
         opts = self.options
         try:
-            length = getattr(self.systems(lam0), "length", None)
+            self.twist_scale = self.twist_scale_at(lam0, start_result.p)
         except InputError:
-            length = None
-        self.span = bool(getattr(length, "unknown", False))
+            pass
         first = self.make_point(dataclasses.replace(start_result, p=np.append(start_result.p, lam0)), None)
         if first is None:
             return BranchStatus.START_FAILED
@@ -602,7 +593,7 @@ class _Engine:
                 self.append(self.assess(new))
                 self.events()
                 return self.finish(BranchStatus.COMPLETED)
-            normal = self.step_normal(tau)
+            normal = self.weights(base.z.size) * tau.z
             new = self.correct(base, lambda x, _b=base, _t=tau, _d=ds: _b.state(x) + _d * _t.state(x),
                                base.result.p + ds * tau.p, normal, base.z, ds)
             if new is None or self._jumped(new, base, tau, ds):
@@ -642,8 +633,10 @@ class _Engine:
 
     def _jumped(self, new: _Point, base: _Point, tau: _Direction, ds: float) -> bool:
         """A corrector that lands farther from the prediction than the step has jumped (branches)."""
-        miss = self.measure(lambda x: new.state(x) - base.state(x) - ds * tau.state(x),
-                            new.result.p - base.result.p - ds * tau.p)
+        miss = self.norm(new.z - base.z - ds * tau.z)
+        if self.twist_scale != 1.0:   # a torque-held span: the miss over the whole span, not only at x = 0
+            dy = new.state(_SPAN_NODES) - base.state(_SPAN_NODES) - ds * tau.state(_SPAN_NODES)
+            miss = max(miss, math.sqrt(float(np.sum(_SPAN_WEIGHTS * dy * dy)) + miss**2))
         return miss > (10.0 if tau.approximate else 1.0) * ds
 
     # -- events -------------------------------------------------------------------------------------
@@ -794,7 +787,7 @@ class _Engine:
         """Insert a located point at its place along the branch (by arclength)."""
         if point.public.stability is None:
             point = self.assess(point, singular=kind == "fold" and name == self.parameter)
-        arclength = anchor.public.arclength + self.distance(point, anchor)
+        arclength = anchor.public.arclength + self.norm(point.z - anchor.z)
         public = dataclasses.replace(point.public, arclength=arclength, special=kind)
         position = next(i for i, p in enumerate(self.points) if p.public.arclength > arclength) \
             if any(p.public.arclength > arclength for p in self.points) else len(self.points)
@@ -809,7 +802,7 @@ class _Engine:
                                          solves=self.solves - solves_before))
 
 
-# Gauss-Legendre nodes and weights on [0, 1] of the whole-span norm (Engine.measure)
+# Gauss-Legendre nodes and weights on [0, 1]: the miss of a step over the whole span (Engine._jumped)
 _SPAN_NODES, _SPAN_WEIGHTS = (0.5 * (np.polynomial.legendre.leggauss(32)[0] + 1.0),
                               0.5 * np.polynomial.legendre.leggauss(32)[1])
 
