@@ -117,6 +117,40 @@ def test_branch_point_located_by_bisection_on_an_index_change():
     assert_allclose(float(point.solution.result.y[1, 0]), 2.0, atol=1e-5)
 
 
+def _slope_two() -> float:
+    """lam on Bratu's lower branch where y'(0) = 2: 4u tanh(u) = 2 with u = theta/4 (closed form above)."""
+    u = brentq(lambda u: u * math.tanh(u) - 0.5, 0.1, 2.0)
+    return (4.0 * u) ** 2 / (2.0 * math.cosh(u) ** 2)
+
+
+def test_branch_point_that_cannot_be_located_is_reported_with_its_bracket():
+    """The synthetic index change of the test above, inside a window of lam where the family cannot be
+    built (every corrector there fails): the branch point is reported all the same -- not located, with
+    the two points whose indices differ, and the zero of the smallest eigenvalue across the narrowest
+    bracket the bisection reached, which straddles the window."""
+    lam_bp, half = _slope_two(), 0.02
+
+    def family(lam):
+        if abs(lam - lam_bp) < half:
+            raise InputError("lam", lam, f"outside ({lam_bp - half:g}, {lam_bp + half:g})")
+        return Bratu(lam)
+
+    def stability(sol):
+        slope = float(sol.result.y[1, 0])
+        return _Verdict(slope <= 2.0, int(slope > 2.0), min_eigenvalue=2.0 - slope)
+
+    branch = follow(family, _bratu_start(), 0.5, 3.0, parameter="lam", stability=stability,
+                    options=ContinuationOptions(step=0.2, tol=1e-9, locate_tol=1e-6))
+    assert branch.completed
+    (bp,) = [sp for sp in branch.special_points if sp.kind == "branch_point"]
+    assert not bp.located and "not located" in bp.note
+    i1, i2 = bp.bracket
+    assert bp.index == i2 and [branch.points[i].stability.index for i in (i1, i2)] == [0, 1]
+    assert branch.points[i1].lam < lam_bp - half and branch.points[i2].lam > lam_bp + half
+    assert abs(bp.lam - lam_bp) < 2 * half and bp.tolerance < 4 * half   # narrowed to about the window
+    assert all(p.special is None for p in branch.points)                   # nothing inserted
+
+
 def test_min_step_status_instead_of_halving_forever():
     """Continuing Bratu at a tiny node budget: every corrector fails, the branch stops at min_step."""
     branch = follow(Bratu, _bratu_start(), 0.5, 3.0, parameter="lam",

@@ -37,6 +37,15 @@ def test_located_special_point_at_the_change_of_verdict():
     assert critical_point(_doc([True] * 4 + [False], [("fold", "total_twist", 1)]))["index"] == 4
 
 
+def test_unlocated_branch_point_leaves_the_first_unstable_point():
+    """A branch point reported unlocated (with its bracket) does not stand for the change of verdict:
+    the critical point stays the first unstable point, to within one step."""
+    doc = _doc([True, True, False, False], [("branch_point", "phi1", 2)])
+    doc["special_points"][0].update(located=False, bracket={"indices": [1, 2]})
+    c = critical_point(doc)
+    assert (c["kind"], c["index"]) == ("first_unstable_point", 2)
+
+
 def test_fold_of_the_held_load_bounds_the_critical_value():
     """Past a fold in phi1 under rotation control the index has changed by one: a branch whose verdicts
     (unresolved, or not assessed) show no instability yet has lost stability there."""

@@ -67,13 +67,15 @@ def test_hockling_cable_cli_reports_the_critical_rotation(tmp_path):
     doc = json.loads(js.read_text())
     assert doc["completed"] and "critical clamp rotation" in res.output
     critical = doc["critical_point"]
-    assert critical["kind"] in ("first_unstable_point", "branch_point")
+    # the index changes 0 -> 2 without a fold (a near-double crossing): a branch point, located
+    (bp,) = [sp for sp in doc["special_points"] if sp["kind"] == "branch_point"]
+    assert bp["located"] and critical["kind"] == "branch_point" and critical["index"] == bp["index"]
     turns = doc["critical_clamp_rotation"] / TURN
     assert CRITICAL_TURNS - CRITICAL_TOL < turns < CRITICAL_TURNS + CRITICAL_TOL + 0.4   # + one step (0.39 turn)
     assert doc["critical_twisting_moment"] == pytest.approx(30.6e3, rel=0.03)
     k = critical["index"]
     indices = [p["stability_index"] for p in doc["points"]]
-    assert set(indices[:k]) == {0} and indices[k] == 2
+    assert set(indices[:k]) == {0} and indices[k] in (1, 2) and indices[k + 1] == 2
     assert shapes.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
@@ -144,7 +146,7 @@ def test_hockling_cable_on_a_touchdown_floor_torque_held_loses_stability_at_the_
                     .replace('clamp_rotation = "0 deg"', 'clamp_torque = "29.3 kN*m"'))
     js = tmp_path / "t.json"
     res = CliRunner().invoke(app, ["continue", str(case), "--param", "vessel.clamp_torque", "--to", "29.7 kN*m",
-                                   "--step", "0.002", "--max-points", "10", "--json", str(js)])
+                                   "--max-points", "10", "--json", str(js)])     # the default step
     assert res.exit_code == 0, res.output
     doc = json.loads(js.read_text())
     assert doc["fold_parameter"] == "twisting_moment"

@@ -255,3 +255,32 @@ def test_torque_controlled_touchdown_branch_exchanges_stability_at_the_extremum_
     fold_phi1 = in_q.points[folds[0].index].functionals["phi1"]
     assert 62.0 < at.lam < 63.97 and at.lam == pytest.approx(fold_phi1, abs=5e-3)
     assert reported[0].value == pytest.approx(twisting_moment_of(in_q.points[folds[0].index].solution), rel=1e-7)
+
+
+@pytest.mark.parametrize("unit", [1.0, 0.1])
+def test_torque_held_span_locates_the_maximum_of_Q_at_the_cli_default_step(q_branches, unit):
+    """The torque-held touchdown branch followed in the moment Q itself (reference units, and 10 times
+    smaller units: lam = Q / unit) with heavyrod continue's default steps (0.3, at most 3.0): the engine
+    measures lam as the twist it holds, so the steps do not depend on the units of Q, and the branch
+    turns at the maximum of Q that the small-step branch in Tw_ref located (q_branches), never past it."""
+    _, in_q = q_branches
+    (fold,) = in_q.folds("twisting_moment")
+    q_max = twisting_moment_of(in_q.points[fold.index].solution)
+    phi1_max = in_q.points[fold.index].functionals["phi1"]
+    start = in_q.points[0].solution
+    ratio = twisting_moment_of(start) / in_q.points[0].lam / unit    # lam = Q / unit
+    problem = touchdown()
+
+    def moment(lam):
+        return dataclasses.replace(problem, twist=SpecifiedTorque(lam / ratio))
+
+    lam0 = in_q.points[0].lam * ratio
+    branch = follow(moment, start, lam0, 1.5 * lam0, parameter="twisting_moment",
+                    functionals=twist_functionals(moment(lam0), "twisting_moment"),
+                    options=ContinuationOptions(step=0.3, max_step=3.0, max_points=8), stability=None)
+    folds = branch.folds("twisting_moment")
+    assert branch.success and len(folds) == 1
+    assert folds[0].lam * unit == pytest.approx(q_max, rel=1e-8)
+    assert branch.points[folds[0].index].functionals["phi1"] == pytest.approx(phi1_max, abs=2e-3)
+    assert max(p.lam for p in branch.points) == folds[0].lam        # no step past the maximum
+    assert all(p.check < 1e-5 for p in branch.points)

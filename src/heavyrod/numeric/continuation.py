@@ -12,7 +12,8 @@ the arclength condition
 on the finite-dimensional data that determines the solution: by uniqueness of the initial-value
 problem from s = 0, ``y(0)`` and ``p`` (with ``lam``) coordinatise the branch locally, and the condition
 involves only the left end, so the boundary conditions stay separated (banded Newton solves).  ``W`` is
-diagonal (1 for y(0) and p, ``parameter_weight`` for lam), ``tau`` the unit tangent at z_j in the W-norm.
+diagonal (1 for y(0) and p, ``parameter_weight`` for lam -- times (dTw/dlam)^2 for a torque-held
+touchdown span, :meth:`_Engine.twist_scale_at`), ``tau`` the unit tangent at z_j in the W-norm.
 The collocation code is untouched: the augmented BVP is an ordinary one with k + 1 parameters; its
 dependence on lam is the family's (d f / d lam and d bc / d lam by central differences).
 
@@ -27,7 +28,8 @@ Events (BifurcationKit's): a *fold* of a scalar g (lam itself, or a reported fun
 phi1) is a sign change of dg/d(arclength), seen as an interior extremum of g on three consecutive
 points; it is located by Brent's method on the chord through them (one corrector solve per
 evaluation) to ``locate_tol`` in arclength.  A *branch point* is a change of the stability index
-between two points with no fold of lam between them; it is located by bisection on the chord.  Each
+between two points with no fold of lam between them; it is located on the chord by regula falsi on
+the smallest eigenvalue (bisection without one), or reported unlocated with its bracket.  Each
 located point is inserted into the branch with its kind.  The determinant of the augmented Jacobian is
 not available from the collocation solver's banded LU, so branch points need a stability function.
 """
