@@ -67,15 +67,23 @@ def test_hockling_cable_cli_reports_the_critical_rotation(tmp_path):
     doc = json.loads(js.read_text())
     assert doc["completed"] and "critical clamp rotation" in res.output
     critical = doc["critical_point"]
-    # the index changes 0 -> 2 without a fold (a near-double crossing): a branch point, located
+    # the index changes 0 -> 2 without a fold (a near-double crossing): a branch point, never dropped --
+    # located, or reported with its bracket (the two points where the index changes) and a note
     (bp,) = [sp for sp in doc["special_points"] if sp["kind"] == "branch_point"]
-    assert bp["located"] and critical["kind"] == "branch_point" and critical["index"] == bp["index"]
+    if bp["located"]:
+        assert critical["kind"] == "branch_point" and critical["index"] == bp["index"]
+    else:
+        lo, hi = bp["bracket"]["indices"]
+        assert hi == bp["index"] == critical["index"] and critical["kind"] == "first_unstable_point"
+        assert [doc["points"][i]["stability_index"] for i in (lo, hi)] == [0, 2] and "not located" in bp["note"]
+        assert bp["bracket"]["value"][0] < bp["estimate"] < bp["bracket"]["value"][1]
+        assert "NOT located" in res.output
     turns = doc["critical_clamp_rotation"] / TURN
     assert CRITICAL_TURNS - CRITICAL_TOL < turns < CRITICAL_TURNS + CRITICAL_TOL + 0.4   # + one step (0.39 turn)
     assert doc["critical_twisting_moment"] == pytest.approx(30.6e3, rel=0.03)
     k = critical["index"]
     indices = [p["stability_index"] for p in doc["points"]]
-    assert set(indices[:k]) == {0} and indices[k] in (1, 2) and indices[k + 1] == 2
+    assert set(indices[:k]) == {0} and indices[k] in (1, 2) and set(indices[k + 1:k + 3]) == {2}
     assert shapes.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

@@ -767,18 +767,24 @@ class _Engine:
                 lo = (sigma, point)
             else:
                 hi = last = (sigma, point)
-        if hi[0] - lo[0] <= self.options.locate_tol:
+        gap = self.norm(hi[1].z - lo[1].z)
+        if hi[0] - lo[0] <= tol and gap <= 10.0 * tol:
             if last is not None:    # else the change is within locate_tol of point i2 itself
                 self.insert(last[1], "branch_point", self.parameter, before, a)
             return
+        if hi[0] - lo[0] <= tol:    # neighbours on the chord, but not on one branch
+            failed = None
         # not located: reported with its bracket and the zero of the smallest eigenvalue across it
         mu = [_smallest(p.public.stability) for p in (lo[1], hi[1])]
         lam_lo, lam_hi = lo[1].public.lam, hi[1].public.lam
         estimate = (lam_lo + mu[0] / (mu[0] - mu[1]) * (lam_hi - lam_lo)
                     if None not in mu and mu[0] != mu[1] and mu[0] * mu[1] <= 0.0 else 0.5 * (lam_lo + lam_hi))
+        why = (f"the solutions on either side of the change, {hi[0] - lo[0]:.2g} apart along the chord, "
+               f"are {gap:.3g} apart (a jump between neighbouring branches, as near a multiple branch point)"
+               if failed is None else f"the bisection's corrector did not converge (at arclength {failed:.3g} "
+               f"of {length:.3g} along the chord)")
         note = (f"the stability index changes from {index0} to {end.index} between {self.parameter} = "
-                f"{lam_lo:.8g} and {lam_hi:.8g}, but the bisection's corrector did not converge "
-                f"(at arclength {failed:.3g} of {length:.3g} along the chord): not located; "
+                f"{lam_lo:.8g} and {lam_hi:.8g}, but {why}: not located; "
                 f"{self.parameter} = {estimate:.8g} is the zero of the smallest eigenvalue interpolated "
                 f"linearly across that bracket")
         self.special.append(SpecialPoint(kind="branch_point", parameter=self.parameter, index=i2, lam=estimate,
