@@ -73,7 +73,7 @@ def branch_document(branch: Branch, *, param: str, to_user, stability_available:
         entry = {"kind": sp.kind, "parameter": sp.parameter, "index": sp.index,
                  "phi1_deg": pt["phi1_deg"], "total_twist": pt["total_twist"], "value": pt["value"],
                  "arclength_tolerance": sp.tolerance, "solves": sp.solves, "located": sp.located}
-        if not sp.located:    # reported with its bracket: the point at index is the bracket's second end
+        if not sp.located and sp.bracket is not None:    # reported with its bracket (index: its second end)
             ends = [points[i] for i in sp.bracket]
             entry.update({"arclength_tolerance": None, "estimate": to_user(sp.lam),
                           "bracket": {"indices": list(sp.bracket), "value": [e["value"] for e in ends],

@@ -760,8 +760,9 @@ class _Engine:
             side = "lo" if point.public.stability.index == index0 else "hi"
             if side == kept:          # Illinois: the other end has stayed twice
                 other = hi[0] if side == "lo" else lo[0]
-                if mu.get(other) is not None:
-                    mu[other] *= 0.5
+                value = mu.get(other)
+                if value is not None:
+                    mu[other] = 0.5 * value
             kept = side
             if side == "lo":
                 lo = (sigma, point)
@@ -775,10 +776,11 @@ class _Engine:
         if hi[0] - lo[0] <= tol:    # neighbours on the chord, but not on one branch
             failed = None
         # not located: reported with its bracket and the zero of the smallest eigenvalue across it
-        mu = [_smallest(p.public.stability) for p in (lo[1], hi[1])]
+        mu_lo, mu_hi = (_smallest(p.public.stability) for p in (lo[1], hi[1]))
         lam_lo, lam_hi = lo[1].public.lam, hi[1].public.lam
-        estimate = (lam_lo + mu[0] / (mu[0] - mu[1]) * (lam_hi - lam_lo)
-                    if None not in mu and mu[0] != mu[1] and mu[0] * mu[1] <= 0.0 else 0.5 * (lam_lo + lam_hi))
+        estimate = 0.5 * (lam_lo + lam_hi)
+        if mu_lo is not None and mu_hi is not None and mu_lo != mu_hi and mu_lo * mu_hi <= 0.0:
+            estimate = lam_lo + mu_lo / (mu_lo - mu_hi) * (lam_hi - lam_lo)
         why = (f"the solutions on either side of the change, {hi[0] - lo[0]:.2g} apart along the chord, "
                f"are {gap:.3g} apart (a jump between neighbouring branches, as near a multiple branch point)"
                if failed is None else f"the bisection's corrector did not converge (at arclength {failed:.3g} "
@@ -803,7 +805,8 @@ class _Engine:
         self.regular = [i + 1 if i >= position else i for i in self.regular]
         self.special = [dataclasses.replace(
             sp, index=sp.index + (sp.index >= position),
-            bracket=None if sp.bracket is None else tuple(i + (i >= position) for i in sp.bracket))
+            bracket=None if sp.bracket is None else (sp.bracket[0] + (sp.bracket[0] >= position),
+                                                     sp.bracket[1] + (sp.bracket[1] >= position)))
             for sp in self.special]
         self.special.append(SpecialPoint(kind=kind, parameter=name, index=position, lam=public.lam,
                                          value=public.functionals[name], tolerance=self.options.locate_tol,
