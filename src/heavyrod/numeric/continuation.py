@@ -12,7 +12,8 @@ the arclength condition
 on the finite-dimensional data that determines the solution: by uniqueness of the initial-value
 problem from s = 0, ``y(0)`` and ``p`` (with ``lam``) coordinatise the branch locally, and the condition
 involves only the left end, so the boundary conditions stay separated (banded Newton solves).  ``W`` is
-diagonal (1 for y(0) and p, ``parameter_weight`` for lam), ``tau`` the unit tangent at z_j in the W-norm.
+diagonal (1 for y(0) and p, ``parameter_weight`` for lam -- times (dTw/dlam)^2 for a torque-held
+touchdown span, :meth:`_Engine.twist_scale_at`), ``tau`` the unit tangent at z_j in the W-norm.
 The collocation code is untouched: the augmented BVP is an ordinary one with k + 1 parameters; its
 dependence on lam is the family's (d f / d lam and d bc / d lam by central differences).
 
@@ -27,7 +28,8 @@ Events (BifurcationKit's): a *fold* of a scalar g (lam itself, or a reported fun
 phi1) is a sign change of dg/d(arclength), seen as an interior extremum of g on three consecutive
 points; it is located by Brent's method on the chord through them (one corrector solve per
 evaluation) to ``locate_tol`` in arclength.  A *branch point* is a change of the stability index
-between two points with no fold of lam between them; it is located by bisection on the chord.  Each
+between two points with no fold of lam between them; it is located on the chord by regula falsi on
+the smallest eigenvalue (bisection without one), or reported unlocated with its bracket.  Each
 located point is inserted into the branch with its kind.  The determinant of the augmented Jacobian is
 not available from the collocation solver's banded LU, so branch points need a stability function.
 """
@@ -296,7 +298,12 @@ class SpecialPoint:
     """A located fold or branch point: ``kind`` ("fold" or "branch_point"), ``parameter`` (the scalar
     with the extremum for a fold, the continuation parameter for a branch point), ``index`` into the
     branch's points, ``lam`` and ``value`` (of ``parameter``) there, ``tolerance`` (arclength), and the
-    number of corrector solves the location took."""
+    number of corrector solves the location took.
+
+    A branch point whose bisection failed is reported all the same, with ``located`` False: ``bracket``
+    the indices of the two points with different indices between which it lies, ``index`` the second of
+    them, ``lam`` (= ``value``) the zero of the smallest eigenvalue interpolated linearly between the
+    narrowest bracket the bisection reached, and ``note`` why it was not located."""
 
     kind: str
     parameter: str
@@ -305,6 +312,9 @@ class SpecialPoint:
     value: float
     tolerance: float
     solves: int
+    located: bool = True
+    bracket: tuple[int, int] | None = None
+    note: str | None = None
 
 
 @dataclass(frozen=True)
@@ -432,12 +442,27 @@ class _Engine:
 
         self.cache = problem_and_system
         self.systems = lambda lam: problem_and_system(lam)[1]
+        self.twist_scale = 1.0     # lam's scale in the W-norm (twist_scale_at, set by run)
 
     # -- coordinates --------------------------------------------------------------------------------
     def weights(self, size: int) -> np.ndarray:
         w = np.ones(size)
-        w[-1] = self.options.parameter_weight
+        w[-1] = self.options.parameter_weight * self.twist_scale**2
         return w
+
+    def twist_scale_at(self, lam: float, p: np.ndarray) -> float:
+        """|d Tw / d lam| at fixed p for a torque-held touchdown span (an unknown length under a
+        specified torque: lam sets the twist rate, Tw = rate ell), else 1.  The state at x = 0 of a span
+        is the lift-off point's, nearly still while the span twists up, and Tw is no parameter under a
+        torque: without the scale, lam (the moment Q in units of w L^2, ~0.05 on a cable) is all the
+        W-norm sees of the change, and a step of 0.3 passes the whole twist-up to the maximum of Q.
+        With it lam counts as the total twist it holds, as phi1 (radians) does under a rotation."""
+        system = self.systems(lam)
+        if getattr(system, "rotation", True) or not getattr(getattr(system, "length", None), "unknown", False):
+            return 1.0
+        h = 1e-6 * (1.0 + abs(lam))
+        slope = (self.systems(lam + h).total_twist_of(p) - self.systems(lam - h).total_twist_of(p)) / (2.0 * h)
+        return max(1.0, abs(float(slope)))
 
     def norm(self, dz: np.ndarray) -> float:
         return float(np.sqrt(np.sum(self.weights(dz.size) * dz * dz)))
@@ -446,7 +471,7 @@ class _Engine:
         point = self.points[j]
         n, k1 = point.result.y.shape[0], point.result.p.size
         p = np.zeros(k1)
-        p[-1] = direction / math.sqrt(self.options.parameter_weight)
+        p[-1] = direction / math.sqrt(self.weights(k1)[-1])
         return _Direction(lambda x: np.zeros((n, np.size(x))), p, approximate=True)
 
     def chord(self, i: int, j: int) -> _Direction:
@@ -548,6 +573,10 @@ class _Engine:
     # -- the loop -----------------------------------------------------------------------------------
     def run(self, start_result: CollocationResult, lam0: float) -> BranchStatus:
         opts = self.options
+        try:
+            self.twist_scale = self.twist_scale_at(lam0, start_result.p)
+        except InputError:
+            pass
         first = self.make_point(dataclasses.replace(start_result, p=np.append(start_result.p, lam0)), None)
         if first is None:
             return BranchStatus.START_FAILED
@@ -606,7 +635,11 @@ class _Engine:
 
     def _jumped(self, new: _Point, base: _Point, tau: _Direction, ds: float) -> bool:
         """A corrector that lands farther from the prediction than the step has jumped (branches)."""
-        return self.norm(new.z - base.z - ds * tau.z) > (10.0 if tau.approximate else 1.0) * ds
+        miss = self.norm(new.z - base.z - ds * tau.z)
+        if self.twist_scale != 1.0:   # a torque-held span: the miss over the whole span, not only at x = 0
+            dy = new.state(_SPAN_NODES) - base.state(_SPAN_NODES) - ds * tau.state(_SPAN_NODES)
+            miss = max(miss, math.sqrt(float(np.sum(_SPAN_WEIGHTS * dy * dy)) + miss**2))
+        return miss > (10.0 if tau.approximate else 1.0) * ds
 
     # -- events -------------------------------------------------------------------------------------
     def events(self):
@@ -644,26 +677,29 @@ class _Engine:
         return any(sp.kind == "fold" and sp.parameter == self.parameter
                    and lo <= self.points[sp.index].public.arclength <= hi for sp in self.special)
 
-    def on_chord(self, i0: int, i2: int):
+    def on_chord(self, i0: int, i2: int, learn: bool = False):
         """(sigma -> solved point or None, chord length) on the hyperplanes normal to the chord from
-        point i0 to point i2, predicted by piecewise-linear interpolation of the points in between."""
-        members = list(range(i0, i2 + 1))
+        point i0 to point i2, predicted by piecewise-linear interpolation of the points in between (and,
+        with ``learn``, of the points solved on the chord so far)."""
         a = self.points[i0]
         length = self.norm(self.points[i2].z - a.z)
         tau = (self.points[i2].z - a.z) / length
         normal = self.weights(tau.size) * tau
-        sig = np.array([normal @ (self.points[i].z - a.z) for i in members])
+        known = [(float(normal @ (self.points[i].z - a.z)), self.points[i]) for i in range(i0, i2 + 1)]
         cache: dict[float, _Point | None] = {}
 
         def solve_at(sigma: float) -> _Point | None:
             if sigma in cache:
                 return cache[sigma]
-            m = int(np.clip(np.searchsorted(sig, sigma) - 1, 0, len(members) - 2))
-            lo, hi = self.points[members[m]], self.points[members[m + 1]]
-            w = (sigma - sig[m]) / (sig[m + 1] - sig[m]) if sig[m + 1] != sig[m] else 0.0
+            sig = np.array([k[0] for k in known])
+            m = int(np.clip(np.searchsorted(sig, sigma) - 1, 0, len(known) - 2))
+            (s_lo, lo), (s_hi, hi) = known[m], known[m + 1]
+            w = (sigma - s_lo) / (s_hi - s_lo) if s_hi != s_lo else 0.0
             guess = lambda x, _lo=lo, _hi=hi, _w=w: (1.0 - _w) * _lo.state(x) + _w * _hi.state(x)
             point = self.correct(lo, guess, (1.0 - w) * lo.result.p + w * hi.result.p, normal, a.z, sigma)
             cache[sigma] = point
+            if learn and point is not None:
+                known.insert(m + 1, (sigma, point))
             return point
 
         return solve_at, length, a
@@ -690,28 +726,72 @@ class _Engine:
         return True
 
     def locate_branch_point(self, i1: int, i2: int):
-        """Bisect the chord from point i1 to point i2 on the change of the stability index."""
-        solve_at, length, a = self.on_chord(i1, i2)
+        """Bisect the chord from point i1 to point i2 on the change of the stability index.  Each trial
+        point is predicted from the two converged points that bracket it; a trial whose corrector fails
+        is retried nearer the bracket's ends (at 1/4, 3/4, 1/8, 7/8 of it).  When no trial converges the
+        branch point is reported unlocated, with its bracket (:class:`SpecialPoint`)."""
+        solve_at, length, a = self.on_chord(i1, i2, learn=True)
         before = self.solves
-        start = self.points[i1].public.stability
-        if start is None:  # called between two assessed points only (branch_point_between)
+        start, end = self.points[i1].public.stability, self.points[i2].public.stability
+        if start is None or end is None:  # called between two assessed points only (branch_point_between)
             raise RuntimeError("a branch point located from a point without a stability verdict")
-        index0 = start.index
-        lo, hi, last = 0.0, length, None
-        while hi - lo > self.options.locate_tol:
-            mid = 0.5 * (lo + hi)
-            point = solve_at(mid)
-            if point is None:
-                break
-            point = self.assess(point)
-            if not _reliable(point.public.stability):
-                break
-            if point.public.stability.index == index0:
-                lo = mid
+        index0, tol = start.index, self.options.locate_tol
+        lo, hi = (0.0, self.points[i1]), (length, self.points[i2])
+        mu = {0.0: _smallest(start), length: _smallest(end)}
+        last, failed, kept = None, None, None
+        while hi[0] - lo[0] > tol:
+            # regula falsi on the smallest eigenvalue (Illinois: an end kept twice has its value halved),
+            # nudged at least tol/2 inside the bracket; the midpoint without eigenvalues of opposite signs
+            m_lo, m_hi = mu.get(lo[0]), mu.get(hi[0])
+            first = 0.5
+            if m_lo is not None and m_hi is not None and m_lo * m_hi < 0.0:
+                first = m_lo / (m_lo - m_hi)
+                first = min(max(first, 0.5 * tol / (hi[0] - lo[0])), 1.0 - 0.5 * tol / (hi[0] - lo[0]))
+            for fraction in (first, 0.5, 0.25, 0.75, 0.125, 0.875):
+                sigma = lo[0] + fraction * (hi[0] - lo[0])
+                point = solve_at(sigma)
+                point = None if point is None else self.assess(point)
+                if point is not None and _reliable(point.public.stability):
+                    break
+                failed = sigma
             else:
-                hi, last = mid, point
-        if last is not None:
-            self.insert(last, "branch_point", self.parameter, before, a)
+                break
+            mu[sigma] = _smallest(point.public.stability)
+            side = "lo" if point.public.stability.index == index0 else "hi"
+            if side == kept:          # Illinois: the other end has stayed twice
+                other = hi[0] if side == "lo" else lo[0]
+                value = mu.get(other)
+                if value is not None:
+                    mu[other] = 0.5 * value
+            kept = side
+            if side == "lo":
+                lo = (sigma, point)
+            else:
+                hi = last = (sigma, point)
+        gap = self.norm(hi[1].z - lo[1].z)
+        if hi[0] - lo[0] <= tol and gap <= 10.0 * tol:
+            if last is not None:    # else the change is within locate_tol of point i2 itself
+                self.insert(last[1], "branch_point", self.parameter, before, a)
+            return
+        if hi[0] - lo[0] <= tol:    # neighbours on the chord, but not on one branch
+            failed = None
+        # not located: reported with its bracket and the zero of the smallest eigenvalue across it
+        mu_lo, mu_hi = (_smallest(p.public.stability) for p in (lo[1], hi[1]))
+        lam_lo, lam_hi = lo[1].public.lam, hi[1].public.lam
+        estimate = 0.5 * (lam_lo + lam_hi)
+        if mu_lo is not None and mu_hi is not None and mu_lo != mu_hi and mu_lo * mu_hi <= 0.0:
+            estimate = lam_lo + mu_lo / (mu_lo - mu_hi) * (lam_hi - lam_lo)
+        why = (f"the solutions on either side of the change, {hi[0] - lo[0]:.2g} apart along the chord, "
+               f"are {gap:.3g} apart (a jump between neighbouring branches, as near a multiple branch point)"
+               if failed is None else f"the bisection's corrector did not converge (at arclength {failed:.3g} "
+               f"of {length:.3g} along the chord)")
+        note = (f"the stability index changes from {index0} to {end.index} between {self.parameter} = "
+                f"{lam_lo:.8g} and {lam_hi:.8g}, but {why}: not located; "
+                f"{self.parameter} = {estimate:.8g} is the zero of the smallest eigenvalue interpolated "
+                f"linearly across that bracket")
+        self.special.append(SpecialPoint(kind="branch_point", parameter=self.parameter, index=i2, lam=estimate,
+                                         value=estimate, tolerance=abs(lam_hi - lam_lo),
+                                         solves=self.solves - before, located=False, bracket=(i1, i2), note=note))
 
     def insert(self, point: _Point, kind: str, name: str, solves_before: int, anchor: _Point):
         """Insert a located point at its place along the branch (by arclength)."""
@@ -723,17 +803,31 @@ class _Engine:
             if any(p.public.arclength > arclength for p in self.points) else len(self.points)
         self.points.insert(position, _Point(point.result, public))
         self.regular = [i + 1 if i >= position else i for i in self.regular]
-        self.special = [dataclasses.replace(sp, index=sp.index + 1) if sp.index >= position else sp
-                        for sp in self.special]
+        self.special = [dataclasses.replace(
+            sp, index=sp.index + (sp.index >= position),
+            bracket=None if sp.bracket is None else (sp.bracket[0] + (sp.bracket[0] >= position),
+                                                     sp.bracket[1] + (sp.bracket[1] >= position)))
+            for sp in self.special]
         self.special.append(SpecialPoint(kind=kind, parameter=name, index=position, lam=public.lam,
                                          value=public.functionals[name], tolerance=self.options.locate_tol,
                                          solves=self.solves - solves_before))
+
+
+# Gauss-Legendre nodes and weights on [0, 1]: the miss of a step over the whole span (Engine._jumped)
+_SPAN_NODES, _SPAN_WEIGHTS = (0.5 * (np.polynomial.legendre.leggauss(32)[0] + 1.0),
+                              0.5 * np.polynomial.legendre.leggauss(32)[1])
 
 
 def _coarse(x: np.ndarray) -> np.ndarray:
     """The mesh a collocation result was refined from: its returned mesh is the halved one (odd size),
     and re-solving on it would double the mesh at every step."""
     return x[::2] if x.size % 2 == 1 and x.size > 2 else x
+
+
+def _smallest(verdict: StabilityVerdict | None) -> float | None:
+    """The smallest eigenvalue of a verdict, when it has one."""
+    value = getattr(verdict, "min_eigenvalue", None)
+    return None if value is None or not math.isfinite(value) else float(value)
 
 
 def _reliable(verdict: StabilityVerdict | None) -> TypeGuard[StabilityVerdict]:
