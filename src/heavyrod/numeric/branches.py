@@ -390,15 +390,22 @@ def _reach_arch(problem: RodProblem, start_solver: Callable, resolve: Callable, 
     eps0 = start.problem.epsilon
     if eps0 == problem.epsilon:
         return start, failures
-    # epsilon steps in the W-norm of (y(0), C, Tw, eps): C grows like eps^2 on a stiff rod (~4 pi^2 eps^2
-    # at the buckling load), so the steps scale with |C| at the start
-    scale = max(1.0, float(np.linalg.norm(start.C)))
-    legs = dataclasses.replace(legs, step=legs.step * scale, max_step=legs.max_step * scale)
+    # C ~ 4 pi^2 eps^2 at the buckling load of a strut
+    legs = _scaled_steps(legs, start)
     _, end, failure = _leg(lambda lam: dataclasses.replace(problem, epsilon=lam), start, eps0, problem.epsilon,
                            "eps", "arch", legs, compressive)
     if failure is not None:
         failures.append(failure)
     return end, failures
+
+
+def _scaled_steps(options: ContinuationOptions, solution: RodSolution, fields=("step", "max_step"),
+                  **changes) -> ContinuationOptions:
+    """``options`` with the step sizes ``fields`` times max(1, |C|) of ``solution``: epsilon steps are taken
+    in the W-norm of (y(0), C, Tw, eps), and C grows like eps^2 on a stiff rod, so the steps of an
+    epsilon leg scale with |C| at its start."""
+    scale = max(1.0, float(np.linalg.norm(solution.C)))
+    return dataclasses.replace(options, **{f: getattr(options, f) * scale for f in fields}, **changes)
 
 
 _DENSE = 4.0            # mesh density of the final solve when the check failed on the first mesh
@@ -419,11 +426,8 @@ def _stiffen(family, start: RodSolution, target: float, route: str, options: Con
     while current.problem.epsilon < target:
         lam0 = current.problem.epsilon
         goal = target if target <= _STIFFEN_FACTOR * lam0 * 1.05 else _STIFFEN_FACTOR * lam0
-        scale = max(1.0, float(np.linalg.norm(current.C)))
-        legs = dataclasses.replace(options, step=options.step * scale, min_step=options.min_step * scale,
-                                   max_step=options.max_step * scale,
-                                   max_seconds=None if math.isinf(deadline)
-                                   else max(deadline - time.perf_counter(), 0.0))
+        legs = _scaled_steps(options, current, ("step", "min_step", "max_step"),
+                             max_seconds=None if math.isinf(deadline) else max(deadline - time.perf_counter(), 0.0))
         branch, end, failure = _leg(family, current, lam0, goal, "eps", route, legs, current.problem.branch)
         if failure is not None:
             return branch, None, failure
